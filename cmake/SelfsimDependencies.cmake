@@ -1,0 +1,12 @@
+# The Debian packages selfsim builds against; scripts/install-deps installs them.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+# Robot models (core/src/robot): URDF through urdfdom (it brings console_bridge and
+# TinyXML), meshes through assimp. Both are private to libselfsim_core.
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)

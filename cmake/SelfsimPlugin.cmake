@@ -1,0 +1,39 @@
+# selfsim_add_plugin(NAME SOURCES file... [LINK target...])
+#
+# Builds a selfsim plugin: a shared object named selfsim_NAME.so that exports one
+# entry point (see selfsim/plugin/plugin.hpp, SELFSIM_PLUGIN). Works in the selfsim
+# tree and, after find_package(selfsim), in any other project.
+#
+# In the selfsim tree the plugin lands in the build's plugins/ folder, which the core
+# searches by default, and is installed beside the core's own plugins.
+function(selfsim_add_plugin NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "selfsim_add_plugin(${NAME}): no SOURCES given")
+  endif()
+  set(target selfsim_plugin_${NAME})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE selfsim::core ${ARG_LINK})
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME "selfsim_${NAME}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  if(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_PLUGIN_OUTPUT_DIR})
+  endif()
+  if(DEFINED SELFSIM_PLUGIN_INSTALL_DIR)
+    install(TARGETS ${target} LIBRARY DESTINATION ${SELFSIM_PLUGIN_INSTALL_DIR})
+  endif()
+endfunction()
+
+# Adds every immediate sub-folder of ROOT that has a CMakeLists.txt (one plugin each).
+function(selfsim_add_plugin_folders ROOT)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${ROOT} ${ROOT}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(EXISTS ${ROOT}/${child}/CMakeLists.txt)
+      add_subdirectory(${ROOT}/${child})
+    endif()
+  endforeach()
+endfunction()

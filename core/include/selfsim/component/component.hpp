@@ -1,0 +1,106 @@
+// Component: the unit the scheduler runs. Every plugin type (sensor, percept, mapper,
+// matcher, action library, world, actuator...) is a Component made by a factory from
+// checked parameters.
+//
+// Lifecycle: construct (read parameters) -> configure (declare bus channels; nothing
+// else, so `selfsim validate` can run it) -> start (acquire devices, sockets, threads)
+// -> tick, tick, ... -> stop. A component on the motor path also implements
+// hold_last_safe_pose(), which the scheduler calls when anything on that path fails.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "selfsim/bus/bus.hpp"
+#include "selfsim/component/services.hpp"
+#include "selfsim/component/stage.hpp"
+#include "selfsim/events/event.hpp"
+#include "selfsim/params/params.hpp"
+
+namespace selfsim {
+
+// The robot model a config names (DESIGN: "robot model path"), for components that need it.
+struct RobotModelRef {
+  std::string model_path;                             // absolute, or empty when the config names none
+  std::map<std::string, std::string> package_paths;  // package://NAME/... -> DIR
+};
+
+// Everything a factory gets to build one component.
+struct ComponentArgs {
+  std::string name;        // the instance name from the config
+  std::string type;        // the registered type name, e.g. "sensor.virtual_human"
+  Params params;           // checked against the type's schema, defaults filled in
+  std::string config_dir;  // folder of the config file (Path parameters are already resolved)
+  std::uint64_t seed = 0;  // derived from the run's seed and the instance name
+  RobotModelRef robot;
+};
+
+// What configure() sees: the bus, for declaring channels, and the run's shared services.
+class Setup {
+ public:
+  Setup(Bus& bus, Services& services, std::string component_name)
+      : bus_(bus), services_(services), name_(std::move(component_name)) {}
+
+  template <typename T>
+  [[nodiscard]] Publisher<T> produce(const std::string& channel) {
+    return bus_.produce<T>(name_, channel);
+  }
+  template <typename T>
+  [[nodiscard]] Subscriber<T> consume(const std::string& channel) {
+    return bus_.consume<T>(name_, channel, false);
+  }
+  // A channel this component can do without: validation does not require a producer.
+  template <typename T>
+  [[nodiscard]] Subscriber<T> consume_optional(const std::string& channel) {
+    return bus_.consume<T>(name_, channel, true);
+  }
+  [[nodiscard]] const std::string& component_name() const { return name_; }
+  [[nodiscard]] Services& services() { return services_; }
+
+ private:
+  Bus& bus_;
+  Services& services_;
+  std::string name_;
+};
+
+// What tick() sees: the time and a way to publish events.
+class TickContext {
+ public:
+  TickContext(double t, double dt, std::uint64_t index, EventSink& events, std::string source)
+      : t_(t), dt_(dt), index_(index), events_(events), source_(std::move(source)) {}
+
+  [[nodiscard]] double t() const { return t_; }    // seconds since the run started (its clock)
+  [[nodiscard]] double dt() const { return dt_; }  // seconds per tick
+  [[nodiscard]] std::uint64_t index() const { return index_; }
+
+  // Publishes an event with this component as its source.
+  void emit(const std::string& type, nlohmann::json payload = nlohmann::json::object()) {
+    events_.publish(Event{t_, type, source_, std::move(payload)});
+  }
+
+ private:
+  double t_;
+  double dt_;
+  std::uint64_t index_;
+  EventSink& events_;
+  std::string source_;
+};
+
+class Component {
+ public:
+  Component() = default;
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+  virtual ~Component() = default;
+
+  virtual void configure(Setup& /*setup*/) {}
+  virtual void start() {}
+  virtual void tick(TickContext& tick) = 0;
+  virtual void stop() {}
+  // Motor-path components: stop moving and hold the last pose the guard approved.
+  virtual void hold_last_safe_pose() {}
+};
+
+}  // namespace selfsim

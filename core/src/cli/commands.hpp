@@ -1,0 +1,19 @@
+// The `selfsim` command line's subcommands. Each adds itself to the app; main() wires them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace selfsim::cli {
+
+void add_run_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
+void add_plugins_command(CLI::App& app);
+void add_version_command(CLI::App& app);
+void add_robot_command(CLI::App& app);
+
+// Thrown by a subcommand to end the program with a status after printing its own message.
+struct Exit {
+  int code;
+};
+
+}  // namespace selfsim::cli

@@ -1,0 +1,131 @@
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "selfsim/plugin/loader.hpp"
+#include "selfsim/util/nearest.hpp"
+
+namespace selfsim::cli {
+
+namespace {
+
+nlohmann::json param_json(const ParamSpec& spec) {
+  nlohmann::json j{{"name", spec.name}, {"type", to_string(spec.type)}, {"doc", spec.doc}};
+  j["required"] = spec.is_required();
+  if (spec.default_value) j["default"] = to_json(*spec.default_value);
+  if (spec.min) j["min"] = *spec.min;
+  if (spec.max) j["max"] = *spec.max;
+  if (!spec.choices.empty()) j["choices"] = spec.choices;
+  return j;
+}
+
+nlohmann::json type_json(const RegisteredType& t) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const auto& p : t.info.params) params.push_back(param_json(p));
+  return {{"type", t.info.name},
+          {"summary", t.info.summary},
+          {"stage", to_string(t.info.effective_stage())},
+          {"plugin", t.plugin.name},
+          {"plugin_version", t.plugin.version},
+          {"file", t.plugin.path},
+          {"params", params}};
+}
+
+void print_params(const RegisteredType& t) {
+  if (t.info.params.empty()) {
+    std::cout << "    (no parameters)\n";
+    return;
+  }
+  for (const auto& p : t.info.params) {
+    std::string line = "    " + p.name + " (" + to_string(p.type) + ")";
+    line += p.is_required() ? ", required" : ", default " + to_display_string(*p.default_value);
+    if (auto range = p.range_text(); !range.empty()) line += ", " + range;
+    std::cout << line << "\n        " << p.doc << "\n";
+  }
+}
+
+}  // namespace
+
+void add_plugins_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("plugins", "List the plugins found and the component types they provide");
+  struct Options {
+    std::string describe;
+    bool json = false;
+    std::vector<std::string> plugin_paths;
+    std::vector<std::string> files;
+  };
+  auto options = std::make_shared<Options>();
+  cmd->add_option("--describe", options->describe, "Print one type's parameters (name, type, default, range, doc)");
+  cmd->add_flag("--json", options->json, "Print JSON instead of text");
+  cmd->add_option("--plugin-path", options->plugin_paths, "Also search DIR for plugins (repeatable)");
+  cmd->add_option("--load", options->files, "Also load this plugin file (repeatable)");
+  cmd->callback([options] {
+    Registry registry;
+    PluginLoader loader(registry);
+    std::vector<std::string> search = options->plugin_paths;
+    for (const auto& dir : PluginLoader::default_search_path()) search.push_back(dir);
+    std::vector<std::string> files = PluginLoader::discover(search);
+    files.insert(files.end(), options->files.begin(), options->files.end());
+    nlohmann::json rejected = nlohmann::json::array();
+    for (const auto& file : files) {
+      try {
+        (void)loader.load(file);
+      } catch (const std::exception& e) {
+        rejected.push_back({{"file", file}, {"error", e.what()}});
+        if (!options->json) std::cerr << "skipped: " << e.what() << "\n";
+      }
+    }
+    if (!options->describe.empty()) {
+      auto type = registry.find(options->describe);
+      if (!type) {
+        std::string sentence = "no plugin provides type '" + options->describe + "'";
+        if (auto near = nearest_name(options->describe, registry.type_names())) {
+          sentence += " (did you mean '" + *near + "'?)";
+        }
+        std::cerr << sentence << "\n";
+        throw Exit{1};
+      }
+      if (options->json) {
+        std::cout << type_json(*type).dump(2) << "\n";
+      } else {
+        std::cout << type->info.name << " — " << type->info.summary << "\n  stage " << to_string(type->info.effective_stage())
+                  << ", from plugin " << type->plugin.name << " " << type->plugin.version << " (" << type->plugin.path
+                  << ")\n  parameters:\n";
+        print_params(*type);
+      }
+      return;
+    }
+    if (options->json) {
+      nlohmann::json out{{"search_path", search}, {"plugins", nlohmann::json::array()}, {"rejected", rejected}};
+      for (const auto& plugin : registry.plugins()) {
+        nlohmann::json types = nlohmann::json::array();
+        for (const auto& name : plugin.types) types.push_back(type_json(*registry.find(name)));
+        out["plugins"].push_back({{"name", plugin.name},
+                                  {"version", plugin.version},
+                                  {"file", plugin.path},
+                                  {"compiler", plugin.compiler},
+                                  {"selfsim_version", plugin.selfsim_version},
+                                  {"types", types}});
+      }
+      std::cout << out.dump(2) << "\n";
+      return;
+    }
+    if (registry.plugins().empty()) {
+      std::cout << "no plugins found in:";
+      for (const auto& dir : search) std::cout << " " << dir;
+      std::cout << "\n";
+      return;
+    }
+    for (const auto& plugin : registry.plugins()) {
+      std::cout << plugin.name << " " << plugin.version << "  (" << plugin.path << ")\n";
+      for (const auto& name : plugin.types) {
+        auto type = registry.find(name);
+        std::cout << "  " << name << " [" << to_string(type->info.effective_stage()) << "] — " << type->info.summary
+                  << "\n";
+        print_params(*type);
+      }
+    }
+  });
+}
+
+}  // namespace selfsim::cli

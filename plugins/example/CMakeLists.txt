@@ -1,0 +1,1 @@
+selfsim_add_plugin(example SOURCES example_plugin.cpp)

@@ -1,0 +1,62 @@
+# Tests mirror the source tree. Every folder tests/<root>/<name>/ holding *.cpp files
+# becomes one GoogleTest program, test_<root>_<name>, labelled <root>:<name> (so
+# `ctest -L plugin:vision` runs one plugin's tests). A folder with its own
+# CMakeLists.txt builds itself instead (fixtures, out-of-tree builds).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SELFSIM_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+
+# Definitions every test sees: where things are in the source and build trees.
+function(selfsim_test_definitions target)
+  target_compile_definitions(${target} PRIVATE
+    SELFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SELFSIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    SELFSIM_PLUGIN_DIR="${SELFSIM_PLUGIN_OUTPUT_DIR}"
+    SELFSIM_TEST_PLUGIN_DIR="${SELFSIM_TEST_PLUGIN_DIR}"
+    SELFSIM_CLI="$<TARGET_FILE:selfsim>")
+endfunction()
+
+# A plugin built only for tests; it lands in test_plugins/, not the default search path.
+function(selfsim_add_test_plugin NAME)
+  selfsim_add_plugin(${NAME} ${ARGN})
+  set_target_properties(selfsim_plugin_${NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_TEST_PLUGIN_DIR})
+  set_property(TARGET selfsim_plugin_${NAME} PROPERTY EXCLUDE_FROM_ALL FALSE)
+endfunction()
+
+# One GoogleTest program with a ctest entry per test case, labelled LABEL.
+function(selfsim_add_gtest target label)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE selfsim::core GTest::gtest GTest::gmock GTest::gtest_main)
+  selfsim_test_definitions(${target})
+  add_dependencies(${target} selfsim)
+  gtest_discover_tests(${target}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS "${label}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+function(selfsim_add_test_folder root label_root dir)
+  get_filename_component(name ${dir} NAME)
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+    return()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(sources)
+    selfsim_add_gtest(test_${root}_${name} "${label_root}:${name}" ${sources})
+  endif()
+endfunction()
+
+foreach(pair "core;core" "plugins;plugin" "sensors;sensor" "actuators;actuator" "actions;actions" "integration;integration")
+  list(GET pair 0 root)
+  list(GET pair 1 label_root)
+  file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${root}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${child})
+      selfsim_add_test_folder(${root} ${label_root} ${child})
+    endif()
+  endforeach()
+endforeach()
+
