@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark). Each folder bench/<name>/ with *.cpp is one program,
-# bench_<name>, in the build's bin/ folder. `bench/run` runs them all.
+# bench_<name>, in the build's bin/ folder. `bench/run [PRESET]` builds and runs them all.
 find_package(benchmark REQUIRED)
 
 file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

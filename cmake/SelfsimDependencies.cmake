@@ -10,3 +10,6 @@ find_package(CLI11 REQUIRED)
 # TinyXML), meshes through assimp. Both are private to libselfsim_core.
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
+# The collision guard (core/src/guard): Bullet's double-precision build, and only it
+# (DESIGN.md section 3). Its cflags carry -DBT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)

@@ -1,13 +1,14 @@
-# selfsim_add_plugin(NAME SOURCES file... [LINK target...])
+# selfsim_add_plugin(NAME SOURCES file... [LINK target...] [OUTPUT_DIRECTORY dir] [NO_INSTALL])
 #
 # Builds a selfsim plugin: a shared object named selfsim_NAME.so that exports one
 # entry point (see selfsim/plugin/plugin.hpp, SELFSIM_PLUGIN). Works in the selfsim
 # tree and, after find_package(selfsim), in any other project.
 #
 # In the selfsim tree the plugin lands in the build's plugins/ folder, which the core
-# searches by default, and is installed beside the core's own plugins.
+# searches by default, and is installed beside the core's own plugins. OUTPUT_DIRECTORY
+# puts it elsewhere (test and benchmark plugins); NO_INSTALL leaves it out of the install.
 function(selfsim_add_plugin NAME)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LINK" ${ARGN})
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "selfsim_add_plugin(${NAME}): no SOURCES given")
   endif()
@@ -19,10 +20,12 @@ function(selfsim_add_plugin NAME)
     OUTPUT_NAME "selfsim_${NAME}"
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  if(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)
+  if(ARG_OUTPUT_DIRECTORY)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
+  elseif(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_PLUGIN_OUTPUT_DIR})
   endif()
-  if(DEFINED SELFSIM_PLUGIN_INSTALL_DIR)
+  if(DEFINED SELFSIM_PLUGIN_INSTALL_DIR AND NOT ARG_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION ${SELFSIM_PLUGIN_INSTALL_DIR})
   endif()
 endfunction()

@@ -17,9 +17,11 @@ target_include_directories(selfsim_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# urdfdom and assimp read robot models; Bullet (double precision only, DESIGN.md section
+# 3) is the collision guard's; its imported target carries -DBT_USE_DOUBLE_PRECISION.
 target_link_libraries(selfsim_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
-  PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp PkgConfig::BULLET ${CMAKE_DL_LIBS})
 target_compile_options(selfsim_core PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(selfsim_core PRIVATE
   SELFSIM_BUILD_PLUGIN_DIR="${SELFSIM_PLUGIN_OUTPUT_DIR}"
@@ -52,6 +54,3 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/selfsimConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/SelfsimPlugin.cmake
   DESTINATION ${config_dir})
-
-# Robot models (core/src/robot): URDF through urdfdom, meshes through assimp.
-target_link_libraries(selfsim_core PRIVATE urdfdom::urdfdom_model assimp::assimp)

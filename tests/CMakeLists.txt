@@ -19,9 +19,7 @@ endfunction()
 
 # A plugin built only for tests; it lands in test_plugins/, not the default search path.
 function(selfsim_add_test_plugin NAME)
-  selfsim_add_plugin(${NAME} ${ARGN})
-  set_target_properties(selfsim_plugin_${NAME} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_TEST_PLUGIN_DIR})
-  set_property(TARGET selfsim_plugin_${NAME} PROPERTY EXCLUDE_FROM_ALL FALSE)
+  selfsim_add_plugin(${NAME} ${ARGN} OUTPUT_DIRECTORY ${SELFSIM_TEST_PLUGIN_DIR} NO_INSTALL)
 endfunction()
 
 # One GoogleTest program with a ctest entry per test case, labelled LABEL.

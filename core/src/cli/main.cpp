@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   selfsim::cli::add_validate_command(app);
   selfsim::cli::add_plugins_command(app);
   selfsim::cli::add_version_command(app);
+  selfsim::cli::add_robot_command(app);
+  selfsim::cli::add_bvh_command(app);
 
   try {
     app.parse(argc, argv);

@@ -18,7 +18,12 @@ double seconds_between(SteadyClock::time_point a, SteadyClock::time_point b) {
 }  // namespace
 
 Scheduler::Scheduler(SchedulerConfig config, Bus& bus, EventSink& events)
-    : config_(config), bus_(bus), events_(events), dt_(1.0 / config.rate_hz) {}
+    : config_(config), bus_(bus), events_(events), dt_(1.0 / config.rate_hz) {
+  if (!(config.rate_hz > 0.0) || !std::isfinite(config.rate_hz)) {
+    throw Error("the scheduler's rate must be a positive number of ticks per second, not " +
+                std::to_string(config.rate_hz));
+  }
+}
 
 Scheduler::~Scheduler() { stop_all(); }
 

@@ -68,8 +68,9 @@ class Setup {
 // What tick() sees: the time and a way to publish events.
 class TickContext {
  public:
-  TickContext(double t, double dt, std::uint64_t index, EventSink& events, std::string source)
-      : t_(t), dt_(dt), index_(index), events_(events), source_(std::move(source)) {}
+  // `source` (the component's name) must outlive the context.
+  TickContext(double t, double dt, std::uint64_t index, EventSink& events, const std::string& source)
+      : t_(t), dt_(dt), index_(index), events_(events), source_(source) {}
 
   [[nodiscard]] double t() const { return t_; }    // seconds since the run started (its clock)
   [[nodiscard]] double dt() const { return dt_; }  // seconds per tick
@@ -85,7 +86,7 @@ class TickContext {
   double dt_;
   std::uint64_t index_;
   EventSink& events_;
-  std::string source_;
+  const std::string& source_;
 };
 
 class Component {
