@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   selfsim::cli::add_plugins_command(app);
   selfsim::cli::add_version_command(app);
   selfsim::cli::add_robot_command(app);
+  selfsim::cli::add_guard_command(app);
   selfsim::cli::add_bvh_command(app);
 
   try {
