@@ -1,0 +1,1 @@
+selfsim_add_plugin(actions_buttons SOURCES buttons_library.cpp)

@@ -1,0 +1,1 @@
+selfsim_add_plugin(actions_door SOURCES door_library.cpp)

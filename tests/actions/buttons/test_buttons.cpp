@@ -1,0 +1,119 @@
+// actions.buttons: each condition and segment alone, forward execution of button_on(blue)
+// while the red lock is on (unlock, then press), failures naming the chain, recognising
+// push_button from the human's perspective, and a whole run through the Runtime.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "../harness.hpp"
+#include "selfsim/runtime/runtime.hpp"
+
+namespace selfsim::actions_test {
+namespace {
+
+using ::testing::ElementsAre;
+
+struct Buttons : ::testing::Test {
+  Buttons() {
+    h.add("actions_buttons", "actions.buttons");
+    h.world->add_button("blue", {0.3, 0.0, 0.0});
+    h.world->add_lock("red_lock", "blue", {0.3, 0.1, 0.0}, true);
+    h.world->add_button("green", {0.3, 0.3, 0.0});
+  }
+  LibraryHarness h;
+};
+
+TEST_F(Buttons, TheLibraryJoinsTheRepertoireAndTheMotionRegistry) {
+  EXPECT_THAT(h.repertoire().condition_names(), ElementsAre("button_on", "button_unlocked"));
+  std::vector<std::string> pushers;
+  for (const auto& s : h.repertoire().segments_performing("push")) pushers.push_back(s->name());
+  EXPECT_THAT(pushers, ElementsAre("push_button", "unlock_button"));
+}
+
+TEST_F(Buttons, ConditionsAlone) {
+  Context& robot = h.system().robot_context();
+  ContextScope c = robot.begin_context("q");
+  c->set("target", ref("blue"));
+  EXPECT_FALSE(h.executive().query("button_on", *c));
+  EXPECT_FALSE(h.executive().query("button_unlocked", *c));
+  c->set("target", ref("green"));
+  EXPECT_TRUE(h.executive().query("button_unlocked", *c));  // no lock at all
+  h.world->object("green").properties["lit"] = Value{true};
+  EXPECT_TRUE(h.executive().query("button_on", *c));
+}
+
+TEST_F(Buttons, PushButtonAlone) {
+  const auto& report = h.run("button_on", {{"target", ref("green")}});
+  ASSERT_EQ(report.state, sa::ActivationState::Succeeded) << report.message;
+  EXPECT_THAT(h.world->motion_log(), ElementsAre("push green"));
+}
+
+TEST_F(Buttons, UnlockButtonAloneGoesThroughTheSubContextThatMapsTheButtonToItsLock) {
+  const auto& report = h.run("button_unlocked", {{"target", ref("blue")}});
+  ASSERT_EQ(report.state, sa::ActivationState::Succeeded) << report.message;
+  EXPECT_THAT(h.world->motion_log(), ElementsAre("push red_lock"));
+  EXPECT_FALSE(h.world->object("blue").flag("locked"));
+  EXPECT_FALSE(h.world->object("blue").flag("lit"));
+}
+
+TEST_F(Buttons, ButtonOnWhileTheRedLockIsOnUnlocksThenPresses) {
+  const auto& report = h.run("button_on", {{"target", ref("blue")}});
+  ASSERT_EQ(report.state, sa::ActivationState::Succeeded) << report.message;
+  EXPECT_THAT(h.world->motion_log(), ElementsAre("push red_lock", "push blue"));
+  EXPECT_TRUE(h.world->object("blue").flag("lit"));
+  EXPECT_EQ(h.world->requests()[0].requester, "unlock_button");
+  EXPECT_EQ(h.world->requests()[1].requester, "push_button");
+}
+
+TEST_F(Buttons, AGuardRejectionReachesTheActivationAsCannotFinish) {
+  h.world->reject("push", "red_lock", "guard rejected: the forearm would hit the table");
+  const auto& report = h.run("button_on", {{"target", ref("blue")}});
+  EXPECT_EQ(report.message,
+            "activation of button_on(blue) failed: push_button: precondition button_unlocked(blue) could not be met: "
+            "unlock_button: motion push on red_lock failed: guard rejected: the forearm would hit the table");
+}
+
+TEST_F(Buttons, PushButtonIsRecognisedFromTheHumansPerspective) {
+  h.world->set_agent(sa::Agent::Human, sa::AgentState{{0.8, 0, 0}, {0.31, 0.01, 0.04}, std::nullopt, 0.8});
+  ContextTree sims;
+  auto push = h.repertoire().segment("push_button");
+  ContextScope sim = sims.begin_root("sim_h1");
+  ASSERT_TRUE(push->context_generator()->fill(*sim, *h.world, sa::Agent::Human));
+  EXPECT_EQ(sim->get<ObjectRef>("target"), ref("blue"));
+  EXPECT_FALSE(h.repertoire().condition(push->goal())->is_met(*sim, *h.world));  // the human failed: blue is locked
+  EXPECT_FALSE(h.repertoire().condition("button_unlocked")->is_met(*sim, *h.world));  // ...because of the lock
+}
+
+TEST(ButtonsRuntime, AConfiguredGoalRunsThroughTheRuntime) {
+  auto world = std::make_shared<TestWorld>();
+  world->add_button("blue", {0.3, 0.0, 0.0});
+  world->add_lock("red_lock", "blue", {0.3, 0.1, 0.0}, true);
+  EventLog log;
+  log.keep_in_memory();
+  Runtime runtime(parse_config(R"(plugins: {load: [actions_buttons]}
+scheduler: {rate_hz: 100, clock: sim, duration_s: 0.5}
+components:
+  - {name: buttons, type: actions.buttons, params: {goal: button_on, goal_parameters: {target: "@blue"}}}
+  - {name: world, type: world.action_test_world}
+)",
+                               "buttons.yaml"),
+                  log);
+  register_test_world(runtime.registry(), world);
+  runtime.services().put<sa::WorldView>(world);
+  runtime.services().put<sa::MotionPort>(world);
+  runtime.run();
+  EXPECT_THAT(world->motion_log(), ElementsAre("push red_lock", "push blue"));
+  EXPECT_TRUE(world->object("blue").flag("lit"));
+  bool finished = false;
+  for (const auto& e : log.events()) {
+    if (e.type == "activation_finished") {
+      finished = true;
+      EXPECT_EQ(e.payload["state"], "succeeded");
+      EXPECT_EQ(e.payload["message"], "button_on(blue) achieved");
+      EXPECT_EQ(e.payload["motions"], 2);
+    }
+  }
+  EXPECT_TRUE(finished);
+}
+
+}  // namespace
+}  // namespace selfsim::actions_test
