@@ -106,13 +106,26 @@ double signed_distance(const ShapeData& a, const btTransform& ta, const ShapeDat
   return 0.0;
 }
 
-// Upper bound on how far any point within `radius` of `centre` (body frame) moved
-// between body poses T0 and T1: |dc| + r |R1 - R0| = |dc| + r sqrt(3 - tr(R0^T R1)).
+// Upper bound on how far any point within `radius` of the centre c (world positions c0,
+// c1 at the two poses) moved between body rotations R0 and R1: |c1 - c0| + r |R1 - R0|,
+// with the spectral norm |R1 - R0| = 2 sin(theta / 2) = |R1 - R0|_F / sqrt(2) (R1 - R0 =
+// R0 (R0^T R1 - I) has two equal singular values and a zero one), computed from the
+// difference itself (no cancellation near theta = 0).
+double rigid_displacement(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1, const Eigen::Vector3d& c0,
+                          const Eigen::Vector3d& c1, double radius) {
+  return (c1 - c0).norm() + radius * std::sqrt(0.5 * (R1 - R0).squaredNorm());
+}
 double rigid_displacement(const Eigen::Isometry3d& T0, const Eigen::Isometry3d& T1, const Eigen::Vector3d& centre,
                           double radius) {
-  const double dc = (T1 * centre - T0 * centre).norm();
-  const double tr = (T0.linear().transpose() * T1.linear()).trace();
-  return dc + radius * std::sqrt(std::max(0.0, 3.0 - tr));
+  return rigid_displacement(T0.linear(), T1.linear(), T0 * centre, T1 * centre, radius);
+}
+
+// 0, 1, 2 when `axis` is exactly +-x, +-y, +-z; else -1.
+int axis_kind_of(const Eigen::Vector3d& axis) {
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(axis[k]) == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0) return k;
+  }
+  return -1;
 }
 
 }  // namespace
@@ -134,6 +147,7 @@ struct CollisionGuard::Impl {
     double mult;             // |mimic multiplier| (1 for a degree of freedom)
     double crude;            // configuration-free bound on the distance of the body from the joint origin
     bool prismatic;
+    int axis_kind;           // 0, 1, 2: the axis is +-x, +-y, +-z; -1: general
   };
   std::vector<std::vector<PathEntry>> path;
   // Forward kinematics restricted to the links bodies hang from (and their ancestors).
@@ -144,13 +158,27 @@ struct CollisionGuard::Impl {
     Eigen::Index dof;  // -1: fixed
     double mult, offset;
     bool prismatic;
+    int axis_kind = -1;      // 0, 1, 2: the axis is +-x, +-y, +-z (a cheaper rotation); -1: general
+    double axis_sign = 1.0;  // its sign
+    bool translation_only = false;  // origin's rotation is the identity
   };
   std::vector<FkStep> fk;
+  std::vector<std::size_t> limited_mimics;  // mimic joints with position limits
+  // Sweep bound, per body: prefix sums of its path terms (see motion()): entry
+  // path_off[i] + k is the sum of the k nearest terms of body i.
+  std::vector<std::size_t> path_off;
+  std::vector<double> D_pref;   // the bound below (tight), computed on demand (D_done)
+  std::vector<double> Dc_pref;  // the same sums with every term's crude bound (no square root)
+  std::vector<char> D_done;
+  std::vector<char> origin_identity;  // per body: its collision origin is the identity
   std::size_t root = 0;
   std::map<const robot::TriangleMesh*, std::shared_ptr<const ConvexHull>> hull_cache;
 
+  // ia / ib: index into D_pref of the part of a's / b's path below the pair's lowest
+  // common ancestor link (the joints above it move both bodies rigidly together).
   struct SelfPair {
     std::uint32_t a, b;
+    std::uint32_t ia, ib;
   };
   std::vector<SelfPair> pairs;
 
@@ -170,6 +198,7 @@ struct CollisionGuard::Impl {
   std::vector<Eigen::Isometry3d> body_poses;
   std::vector<btTransform> body_bt;
   std::vector<Eigen::Vector3d> body_centres;
+  std::vector<char> link_dirty;  // place_from: the links it recomputed
 
   // Stream state.
   bool started = false;
@@ -178,9 +207,11 @@ struct CollisionGuard::Impl {
   std::vector<Eigen::Isometry3d> safe_poses;  // body poses at safe_q
   std::vector<Eigen::Isometry3d> safe_links;  // link poses at safe_q
   std::vector<btTransform> safe_bt;
+  std::vector<Eigen::Vector3d> safe_centres;  // body bounding-sphere centres at safe_q
   std::vector<double> pair_lb;                 // per self pair, at safe_q
   std::vector<double> scratch_self_out;
   std::vector<std::vector<double>> scratch_world_out;
+  std::vector<std::vector<double>> scratch_world_lb;
 
   double tolerance(double margin) const {
     if (options.motion_tolerance > 0) return options.motion_tolerance;
@@ -240,7 +271,7 @@ struct CollisionGuard::Impl {
             }
             if (!dof) throw GuardError("joint '" + j.name + "' mimics a joint that is not a degree of freedom");
             entries.push_back({j.child_link, j.axis, static_cast<Eigen::Index>(*dof), mult, acc,
-                               j.type == robot::JointType::Prismatic});
+                               j.type == robot::JointType::Prismatic, axis_kind_of(j.axis)});
           }
           acc += j.origin.translation().norm();
           if (j.type == robot::JointType::Prismatic) {
@@ -268,8 +299,51 @@ struct CollisionGuard::Impl {
       for (std::uint32_t b = a + 1; b < infos.size(); ++b) {
         if (infos[a].link == infos[b].link) continue;
         if (allowed.contains(infos[a].name, infos[b].name)) continue;
-        pairs.push_back({a, b});
+        pairs.push_back({a, b, 0, 0});
       }
+    }
+    // Prefix offsets, and each pair's part of its paths below the lowest common ancestor.
+    path_off.resize(infos.size());
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < infos.size(); ++i) {
+      path_off[i] = off;
+      off += path[i].size() + 1;
+    }
+    D_pref.assign(off, 0.0);
+    Dc_pref.assign(off, 0.0);
+    D_done.assign(infos.size(), 0);
+    for (const auto& info : infos) origin_identity.push_back(info.origin.matrix() == Eigen::Matrix4d::Identity());
+    auto ancestors = [&](std::size_t l) {
+      std::vector<std::size_t> chain{l};
+      while (links[l].parent_joint) {
+        l = joints[*links[l].parent_joint].parent_link;
+        chain.push_back(l);
+      }
+      return chain;
+    };
+    for (auto& pr : pairs) {
+      const auto ca = ancestors(infos[pr.a].link), cb = ancestors(infos[pr.b].link);
+      const std::set<std::size_t> in_b(cb.begin(), cb.end());
+      std::size_t lca = ca.back();
+      for (std::size_t l : ca) {
+        if (in_b.count(l)) {
+          lca = l;
+          break;
+        }
+      }
+      // The moving joints on the way from a body's link up to the ancestor: a prefix of
+      // its path (nearest first).
+      auto below = [&](std::size_t l) {
+        std::uint32_t k = 0;
+        while (l != lca) {
+          const robot::Joint& j = joints[*links[l].parent_joint];
+          if (j.is_moving()) ++k;
+          l = j.parent_link;
+        }
+        return k;
+      };
+      pr.ia = static_cast<std::uint32_t>(path_off[pr.a] + below(infos[pr.a].link));
+      pr.ib = static_cast<std::uint32_t>(path_off[pr.b] + below(infos[pr.b].link));
     }
     // The FK program: every link a body hangs from, with its ancestors, in tree order.
     std::vector<char> needed(links.size(), 0);
@@ -286,6 +360,9 @@ struct CollisionGuard::Impl {
       if (!needed[l] || !links[l].parent_joint) continue;
       const robot::Joint& j = joints[*links[l].parent_joint];
       FkStep step{j.origin, j.axis, l, j.parent_link, -1, 1.0, 0.0, j.type == robot::JointType::Prismatic};
+      step.translation_only = j.origin.linear() == Eigen::Matrix3d::Identity();
+      step.axis_kind = axis_kind_of(j.axis);
+      if (step.axis_kind >= 0) step.axis_sign = j.axis[step.axis_kind] > 0 ? 1.0 : -1.0;
       if (j.is_moving()) {
         if (j.mimic) {
           step.dof = static_cast<Eigen::Index>(*joints[j.mimic->joint].dof);
@@ -297,27 +374,51 @@ struct CollisionGuard::Impl {
       }
       fk.push_back(step);
     }
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      if (joints[j].mimic && joints[j].limits.has_position_limits()) limited_mimics.push_back(j);
+    }
     link_poses.resize(links.size(), Eigen::Isometry3d::Identity());
+    links1.resize(links.size(), Eigen::Isometry3d::Identity());
+    link_dirty.assign(links.size(), 1);
     body_poses.resize(infos.size());
     body_bt.resize(infos.size());
     body_centres.resize(infos.size());
+    poses1.resize(infos.size());
+    bt1.resize(infos.size());
+    centres1.resize(infos.size());
   }
 
   // --- geometry at a configuration ----------------------------------------------------
+  // One FK step: the child link's pose from its parent's. Every path (pose check, motion,
+  // stream) goes through it, so all of them see the same poses for the same q.
+  static void step_pose(const FkStep& st, const Eigen::Isometry3d& P, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        Eigen::Isometry3d& T) {
+    if (st.translation_only) {
+      T.linear() = P.linear();
+      T.translation() = P.translation() + P.linear() * st.origin.translation();
+    } else {
+      T = P * st.origin;
+    }
+    if (st.dof < 0) return;
+    const double x = st.mult * q[st.dof] + st.offset;
+    if (st.prismatic) {
+      T.translation() += T.linear() * (st.axis * x);
+    } else if (st.axis_kind >= 0) {
+      // T.linear() * R(axis, x) for a coordinate axis: two columns turn.
+      const double a = st.axis_sign * x;
+      const double c = std::cos(a), sn = std::sin(a);
+      const int i = (st.axis_kind + 1) % 3, k = (st.axis_kind + 2) % 3;
+      const Eigen::Vector3d ci = T.linear().col(i), ck = T.linear().col(k);
+      T.linear().col(i) = c * ci + sn * ck;
+      T.linear().col(k) = c * ck - sn * ci;
+    } else {
+      T.linear() = T.linear() * Eigen::AngleAxisd(x, st.axis).toRotationMatrix();
+    }
+  }
+
   void forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
     link_poses[root] = options.base;
-    for (const FkStep& st : fk) {
-      Eigen::Isometry3d T = link_poses[st.parent] * st.origin;
-      if (st.dof >= 0) {
-        const double x = st.mult * q[st.dof] + st.offset;
-        if (st.prismatic) {
-          T.translation() += T.linear() * (st.axis * x);
-        } else {
-          T.linear() = T.linear() * Eigen::AngleAxisd(x, st.axis).toRotationMatrix();
-        }
-      }
-      link_poses[st.link] = T;
-    }
+    for (const FkStep& st : fk) step_pose(st, link_poses[st.parent], q, link_poses[st.link]);
   }
 
   void place(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -326,6 +427,43 @@ struct CollisionGuard::Impl {
       body_poses[i] = link_poses[infos[i].link] * infos[i].origin;
       body_centres[i] = body_poses[i] * shapes[i].centre;
       body_bt[i] = to_bt(body_poses[i]);
+    }
+  }
+
+  // Incremental FK and body placement: the poses at q into (links, poses, bt, centres),
+  // reusing those at q0 (links0, poses0, bt0, centres0) for every link whose joints up to
+  // the root all have the same value in q and q0 (bit for bit: the reused pose is the one
+  // step_pose computes for q). Sets link_dirty to the links recomputed.
+  void place_from(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                  const std::vector<Eigen::Isometry3d>& links0, const std::vector<Eigen::Isometry3d>& poses0,
+                  const std::vector<btTransform>& bt0, const std::vector<Eigen::Vector3d>& centres0,
+                  std::vector<Eigen::Isometry3d>& links, std::vector<Eigen::Isometry3d>& poses,
+                  std::vector<btTransform>& bt, std::vector<Eigen::Vector3d>& centres) {
+    links[root] = options.base;
+    link_dirty[root] = 0;
+    for (const FkStep& st : fk) {
+      const bool dirty = link_dirty[st.parent] || (st.dof >= 0 && q[st.dof] != q0[st.dof]);
+      link_dirty[st.link] = dirty;
+      if (dirty) {
+        step_pose(st, links[st.parent], q, links[st.link]);
+      } else {
+        links[st.link] = links0[st.link];
+      }
+    }
+    for (std::size_t i = 0; i < infos.size(); ++i) {
+      if (link_dirty[infos[i].link]) {
+        if (origin_identity[i]) {
+          poses[i] = links[infos[i].link];
+        } else {
+          poses[i] = links[infos[i].link] * infos[i].origin;
+        }
+        centres[i] = poses[i] * shapes[i].centre;
+        bt[i] = to_bt(poses[i]);
+      } else {
+        poses[i] = poses0[i];
+        centres[i] = centres0[i];
+        bt[i] = bt0[i];
+      }
     }
   }
 
@@ -384,8 +522,7 @@ struct CollisionGuard::Impl {
     }
     // Mimic joints (never clamped: their leader is within its own limits).
     const auto& joints = model->joints();
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      if (!joints[j].mimic || !joints[j].limits.has_position_limits()) continue;
+    for (std::size_t j : limited_mimics) {
       const double p = model->joint_position(q, j);
       if (p < joints[j].limits.lower - tol || p > joints[j].limits.upper + tol) {
         return Verdict::make_limit(joints[j].name, p, p < joints[j].limits.lower ? joints[j].limits.lower
@@ -441,101 +578,156 @@ struct CollisionGuard::Impl {
     double m, tol, D, s, d;
   };
   std::vector<Active> active;
-  std::vector<double> D_body, e_body;
+  std::vector<double> e_body;
   std::vector<Eigen::Isometry3d> poses1, links1;
   std::vector<btTransform> bt1;
   std::vector<Eigen::Vector3d> centres1;
 
+  Eigen::VectorXd dq_scratch, qs_scratch;
+
   Verdict motion(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, const std::vector<Eigen::Isometry3d>& link_poses0,
-                 const std::vector<Eigen::Isometry3d>& poses0,
-                 const std::vector<btTransform>& bt0, const std::vector<double>& self_lb,
+                 const std::vector<Eigen::Isometry3d>& poses0, const std::vector<btTransform>& bt0,
+                 const std::vector<Eigen::Vector3d>& centres0, const std::vector<double>& self_lb,
                  const std::vector<std::vector<double>>& world_lb, std::vector<double>& self_out,
                  std::vector<std::vector<double>>& world_out, double self_margin, bool sweep) {
     const std::size_t nb = infos.size();
-    const Eigen::VectorXd dq = (q1 - q0).cwiseAbs();
-    D_body.assign(nb, 0.0);
-    if (sweep) {
-      // Along the segment a point of body i moves at most D_i (see the header): each
-      // joint contributes |dq| times a bound on the point's distance from its axis, the
-      // distance at q0 (link_poses0) plus how far the joints below can move the point
-      // relative to the axis, and never more than the configuration-free bound.
-      for (std::size_t i = 0; i < nb; ++i) {
-        const Eigen::Vector3d c = poses0[i] * shapes[i].centre;
-        double D = 0.0;
-        for (const PathEntry& e : path[i]) {
-          const double dqj = e.mult * dq[e.dof];
-          if (dqj == 0.0) continue;
-          double contrib;
-          if (e.prismatic) {
-            contrib = dqj;
-          } else {
-            const Eigen::Isometry3d& J = link_poses0[e.child_link];
-            const double to_axis = (c - J.translation()).cross(J.linear() * e.axis).norm() + shapes[i].radius + D;
-            contrib = dqj * std::min(to_axis, e.crude);
-          }
-          D += contrib;
-        }
-        D_body[i] = D;
+    // The poses at q1, incrementally from q0's (links whose joints did not move keep theirs).
+    place_from(q1, q0, link_poses0, poses0, bt0, centres0, links1, poses1, bt1, centres1);
+    dq_scratch = (q1 - q0).cwiseAbs();
+    const Eigen::VectorXd& dq = dq_scratch;
+    // Along the segment a point of body i moves at most D_i (see the header): each joint
+    // contributes |dq| times a bound on the point's distance from its axis, the distance
+    // at q0 (link_poses0) plus how far the joints below can move the point relative to
+    // the axis, and never more than the configuration-free bound (crude). Prefix sums:
+    // D_pref[path_off[i] + k] is the sum of the k nearest terms, the bound relative to the
+    // frame of the link above those k joints. Dc_pref holds the same sums with the crude
+    // bound of every term (no square root); the tight sums are computed only for the
+    // bodies of a pair the crude ones do not clear.
+    e_body.assign(nb, 0.0);
+    for (std::size_t i = 0; i < nb; ++i) {
+      double* pref = &D_pref[path_off[i]];
+      double* cpref = &Dc_pref[path_off[i]];
+      const std::size_t n = path[i].size();
+      if (!link_dirty[infos[i].link]) {  // no joint above the body moved: it did not move
+        std::fill(pref, pref + n + 1, 0.0);
+        std::fill(cpref, cpref + n + 1, 0.0);
+        D_done[i] = 1;
+        continue;
+      }
+      e_body[i] = rigid_displacement(poses0[i].linear(), poses1[i].linear(), centres0[i], centres1[i], shapes[i].radius);
+      D_done[i] = 0;
+      if (!sweep) continue;
+      double Dc = 0.0;
+      cpref[0] = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const PathEntry& e = path[i][k];
+        const double dqj = e.mult * dq[e.dof];
+        Dc += e.prismatic ? dqj : dqj * e.crude;
+        cpref[k + 1] = Dc;
       }
     }
-    place(q1);
-    links1 = link_poses;
-    poses1 = body_poses;
-    bt1 = body_bt;
-    centres1 = body_centres;
-    e_body.resize(nb);
-    for (std::size_t i = 0; i < nb; ++i) {
-      e_body[i] = rigid_displacement(poses0[i], poses1[i], shapes[i].centre, shapes[i].radius);
-    }
+    auto tight = [&](std::size_t i) {
+      if (D_done[i]) return;
+      D_done[i] = 1;
+      double* pref = &D_pref[path_off[i]];
+      const Eigen::Vector3d& c = centres0[i];
+      const std::size_t n = path[i].size();
+      // The distances of the centre from the axes first (independent square roots), in
+      // pref[1..n]; then the sums, in place.
+      for (std::size_t k = 0; k < n; ++k) {
+        const PathEntry& e = path[i][k];
+        const Eigen::Isometry3d& J = link_poses0[e.child_link];
+        const Eigen::Vector3d ax = e.axis_kind >= 0 ? Eigen::Vector3d(J.linear().col(e.axis_kind)) : J.linear() * e.axis;
+        pref[k + 1] = (c - J.translation()).cross(ax).norm();
+      }
+      double D = 0.0;
+      pref[0] = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const PathEntry& e = path[i][k];
+        const double dqj = e.mult * dq[e.dof];
+        if (e.prismatic) {
+          D += dqj;
+        } else if (dqj != 0.0) {
+          D += dqj * std::min(pref[k + 1] + shapes[i].radius + D, e.crude);
+        }
+        pref[k + 1] = D;
+      }
+    };
     self_out.resize(pairs.size());
     world_out.resize(objects.size());
     active.clear();
 
-    // Exact distance at q0 (body poses of q0 put in place temporarily).
+    auto gap1 = [&](std::uint32_t a, std::uint32_t b) {
+      return (centres1[a] - centres1[b]).norm() - shapes[a].radius - shapes[b].radius;
+    };
+    // Exact distance at q0.
     auto exact_at0 = [&](std::uint32_t a, std::int32_t obj, std::uint32_t b) {
       ++stats.narrow_phase;
       if (obj < 0) return signed_distance(shapes[a], bt0[a], shapes[b], bt0[b]);
       return signed_distance(shapes[a], bt0[a], objects[static_cast<std::size_t>(obj)].shape,
                              objects[static_cast<std::size_t>(obj)].bt);
     };
+    // Exact distance with body transforms `bt`.
+    auto exact_with = [&](const std::vector<btTransform>& bt, std::uint32_t a, std::int32_t obj, std::uint32_t b) {
+      ++stats.narrow_phase;
+      if (obj < 0) return signed_distance(shapes[a], bt[a], shapes[b], bt[b]);
+      return signed_distance(shapes[a], bt[a], objects[static_cast<std::size_t>(obj)].shape,
+                             objects[static_cast<std::size_t>(obj)].bt);
+    };
 
     // First pass: certify what the bounds prove clear; the rest is measured.
+    const double* pref = D_pref.data();
+    const double* cpref = Dc_pref.data();
     for (std::uint32_t p = 0; p < pairs.size(); ++p) {
-      const auto [a, b] = pairs[p];
+      const SelfPair& pr = pairs[p];
+      const std::uint32_t a = pr.a, b = pr.b;
       const double m = self_margin;
-      const double D = sweep ? D_body[a] + D_body[b] : 0.0;
       double lb = self_lb[p];
-      if (sweep && lb - D >= m) {  // the common case in a stream: no square root
-        ++stats.pairs_skipped;
-        self_out[p] = lb - e_body[a] - e_body[b];
-        continue;
-      }
-      const double gap1 = sphere_gap(a, b);
+      double D = 0.0, e = e_body[a] + e_body[b];
       if (sweep) {
-        lb = std::max(lb, (poses0[a] * shapes[a].centre - poses0[b] * shapes[b].centre).norm() - shapes[a].radius -
-                              shapes[b].radius);
+        // The pair's relative sweep bound: the joints both bodies hang from move them
+        // together and cannot change their distance (see the header). The crude sums
+        // first; the tight ones when those do not clear the pair.
+        D = cpref[pr.ia] + cpref[pr.ib];
+        if (lb - D < m) {
+          tight(a);
+          tight(b);
+          D = pref[pr.ia] + pref[pr.ib];
+        }
+        // How much the distance can have dropped from q0 to q1: both bodies' rigid
+        // displacements; the relative sweep bound bounds it too.
+        e = std::min(e, D);
+        if (lb - D >= m) {  // the common case in a stream: no square root
+          ++stats.pairs_skipped;
+          self_out[p] = lb - e;
+          continue;
+        }
+      }
+      const double g1 = gap1(a, b);
+      if (sweep) {
+        lb = std::max(lb, (centres0[a] - centres0[b]).norm() - shapes[a].radius - shapes[b].radius);
         if (lb - D >= m) {
           ++stats.pairs_skipped;
-          self_out[p] = std::max(lb - e_body[a] - e_body[b], gap1);
+          self_out[p] = std::max(lb - e, g1);
           continue;
         }
         if (lb < m) {
           lb = exact_at0(a, -1, b);
           if (lb < m) return self_verdict(a, b, lb, m, 0.0);
           if (lb - D >= m) {
-            self_out[p] = std::max(lb - e_body[a] - e_body[b], gap1);
+            self_out[p] = std::max(lb - e, g1);
             continue;
           }
         }
         active.push_back({a, -1, p, m, tolerance(m), D, 0.0, lb});
       } else {
-        const double bound = std::max(lb - e_body[a] - e_body[b], gap1);
+        const double bound = std::max(lb - e, g1);
         if (bound >= m) {
           ++stats.pairs_skipped;
           self_out[p] = bound;
           continue;
         }
-        const double d = exact(a, b);
+        const double d = exact_with(bt1, a, -1, b);
         if (d < m) return self_verdict(a, b, d, m, 1.0);
         self_out[p] = d;
       }
@@ -547,55 +739,60 @@ struct CollisionGuard::Impl {
       for (std::uint32_t a = 0; a < nb; ++a) {
         if (o.skip[a]) continue;
         const double m = o.margin;
-        const double gap1 = (centres1[a] - oc).norm() - shapes[a].radius - o.shape.radius;
-        const double D = sweep ? D_body[a] : 0.0;
+        const double g1 = (centres1[a] - oc).norm() - shapes[a].radius - o.shape.radius;
+        double D = 0.0;
+        if (sweep) {
+          tight(a);
+          D = pref[path_off[a] + path[a].size()];  // the world-frame bound: the whole path
+        }
+        const double e = sweep ? std::min(e_body[a], D) : e_body[a];
         double lb = world_lb[k][a];
         if (sweep) {
-          if (lb - D < m) lb = std::max(lb, (poses0[a] * shapes[a].centre - oc).norm() - shapes[a].radius - o.shape.radius);
+          if (lb - D < m) lb = std::max(lb, (centres0[a] - oc).norm() - shapes[a].radius - o.shape.radius);
           if (lb - D >= m) {
             ++stats.pairs_skipped;
-            world_out[k][a] = std::max(lb - e_body[a], gap1);
+            world_out[k][a] = std::max(lb - e, g1);
             continue;
           }
           if (lb < m) {
             lb = exact_at0(a, static_cast<std::int32_t>(k), 0);
             if (lb < m) return world_verdict(a, o, lb, 0.0);
             if (lb - D >= m) {
-              world_out[k][a] = std::max(lb - e_body[a], gap1);
+              world_out[k][a] = std::max(lb - e, g1);
               continue;
             }
           }
           active.push_back({a, static_cast<std::int32_t>(k), a, m, tolerance(m), D, 0.0, lb});
         } else {
-          const double bound = std::max(lb - e_body[a], gap1);
+          const double bound = std::max(lb - e, g1);
           if (bound >= m) {
             ++stats.pairs_skipped;
             world_out[k][a] = bound;
             continue;
           }
-          const double d = exact_object(a, o);
+          const double d = exact_with(bt1, a, static_cast<std::int32_t>(k), 0);
           if (d < m) return world_verdict(a, o, d, 1.0);
           world_out[k][a] = d;
         }
       }
     }
 
-    // Conservative advancement over the pairs left.
-    Eigen::VectorXd qs(q0.size());
+    // Conservative advancement over the pairs left. Intermediate poses go to body_poses /
+    // body_bt / body_centres (incrementally from q0's); the endpoint's are bt1.
+    qs_scratch.resize(q0.size());
     int iterations = 0;
     while (!active.empty()) {
       double s_next = 1.0;
       for (const auto& x : active) s_next = std::min(s_next, x.s + (x.d - x.m + x.tol) / x.D);
       s_next = std::min(1.0, s_next);
       const bool at_end = s_next >= 1.0 - 1e-12 || ++iterations > 100000;
+      const std::vector<btTransform>* bt = &bt1;
       if (at_end) {
         s_next = 1.0;
-        body_poses = poses1;
-        body_bt = bt1;
-        body_centres = centres1;
       } else {
-        qs = q0 + s_next * (q1 - q0);
-        place(qs);
+        qs_scratch = q0 + s_next * (q1 - q0);
+        place_from(qs_scratch, q0, link_poses0, poses0, bt0, centres0, link_poses, body_poses, body_bt, body_centres);
+        bt = &body_bt;
       }
       ++stats.motion_samples;
       std::size_t kept = 0;
@@ -603,29 +800,17 @@ struct CollisionGuard::Impl {
         Active x = active[i];
         const bool due = at_end || x.s + (x.d - x.m + x.tol) / x.D <= s_next + 1e-12;
         if (due) {
-          double d;
-          if (x.object < 0) {
-            d = exact(x.a, pairs[x.index].b);
-            if (d < x.m) {
-              const Verdict v = self_verdict(x.a, pairs[x.index].b, d, x.m, s_next);
-              restore_end();
-              return v;
-            }
-          } else {
-            d = exact_object(x.a, objects[static_cast<std::size_t>(x.object)]);
-            if (d < x.m) {
-              const Verdict v = world_verdict(x.a, objects[static_cast<std::size_t>(x.object)], d, s_next);
-              restore_end();
-              return v;
-            }
+          const std::uint32_t b = x.object < 0 ? pairs[x.index].b : 0;
+          const double d = exact_with(*bt, x.a, x.object, b);
+          if (d < x.m) {
+            if (x.object < 0) return self_verdict(x.a, b, d, x.m, s_next);
+            return world_verdict(x.a, objects[static_cast<std::size_t>(x.object)], d, s_next);
           }
           x.s = s_next;
           x.d = d;
         }
         const double rest = x.d - x.D * (1.0 - x.s);
         if (x.s >= 1.0 || rest >= x.m) {
-          const double e = x.object < 0 ? e_body[x.a] + e_body[pairs[x.index].b] : e_body[x.a];
-          (void)e;
           const double out = x.s >= 1.0 ? x.d : rest;
           if (x.object < 0) {
             self_out[x.index] = out;
@@ -638,14 +823,7 @@ struct CollisionGuard::Impl {
       }
       active.resize(kept);
     }
-    restore_end();
     return Verdict::make_ok();
-  }
-
-  void restore_end() {
-    body_poses = poses1;
-    body_bt = bt1;
-    body_centres = centres1;
   }
 
   void refresh_object_skips(Object& o) {
@@ -782,12 +960,13 @@ Verdict CollisionGuard::check_motion(const Eigen::Ref<const Eigen::VectorXd>& q0
   const std::vector<Eigen::Isometry3d> links0 = I.link_poses;
   const std::vector<Eigen::Isometry3d> poses0 = I.body_poses;
   const std::vector<btTransform> bt0 = I.body_bt;
+  const std::vector<Eigen::Vector3d> centres0 = I.body_centres;
   const std::vector<double> self_lb(I.pairs.size(), -kInf);
   std::vector<std::vector<double>> world_lb;
   world_lb.assign(I.objects.size(), std::vector<double>(I.infos.size(), -kInf));
   std::vector<double> self_out;
   std::vector<std::vector<double>> world_out;
-  return I.motion(q0, q1, links0, poses0, bt0, self_lb, world_lb, self_out, world_out, I.options.margin, true);
+  return I.motion(q0, q1, links0, poses0, bt0, centres0, self_lb, world_lb, self_out, world_out, I.options.margin, true);
 }
 
 CollisionGuard::Closest CollisionGuard::closest_pair(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -843,6 +1022,7 @@ Verdict CollisionGuard::start(const Eigen::Ref<const Eigen::VectorXd>& q) {
   I.safe_poses = I.body_poses;
   I.safe_links = I.link_poses;
   I.safe_bt = I.body_bt;
+  I.safe_centres = I.body_centres;
   I.pair_lb.assign(I.pairs.size(), -kInf);  // measured on demand
   for (auto& o : I.objects) std::fill(o.lb.begin(), o.lb.end(), -kInf);
   return v;
@@ -889,20 +1069,23 @@ GuardDecision CollisionGuard::submit(const Eigen::Ref<const Eigen::VectorXd>& ta
       if (auto v = I.limit_check(q, false, again)) return reject(*v);  // mimic limits
     }
   }
-  std::vector<std::vector<double>> world_lb;
-  world_lb.reserve(I.objects.size());
-  for (const auto& o : I.objects) world_lb.push_back(o.lb);
+  std::vector<std::vector<double>>& world_lb = I.scratch_world_lb;
+  world_lb.resize(I.objects.size());
+  for (std::size_t k = 0; k < I.objects.size(); ++k) world_lb[k] = I.objects[k].lb;
   std::vector<double>& self_out = I.scratch_self_out;
   std::vector<std::vector<double>>& world_out = I.scratch_world_out;
-  Verdict v = I.motion(I.safe_q, q, I.safe_links, I.safe_poses, I.safe_bt, I.pair_lb, world_lb, self_out, world_out,
-                       I.options.margin, I.options.check_motion);
+  Verdict v = I.motion(I.safe_q, q, I.safe_links, I.safe_poses, I.safe_bt, I.safe_centres, I.pair_lb, world_lb,
+                       self_out, world_out, I.options.margin, I.options.check_motion);
   if (!v.ok()) return reject(std::move(v));
   // Approved: the new target becomes the safe pose, with its bounds.
   Eigen::VectorXd previous = I.safe_q;
   I.safe_q = q;
-  I.safe_poses = I.poses1;
-  I.safe_links = I.links1;
-  I.safe_bt = I.bt1;
+  // The poses at q are in the *1 buffers: swap them in (the old ones become scratch,
+  // which the next motion() overwrites entirely).
+  I.safe_poses.swap(I.poses1);
+  I.safe_links.swap(I.links1);
+  I.safe_bt.swap(I.bt1);
+  I.safe_centres.swap(I.centres1);
   I.pair_lb.swap(self_out);
   for (std::size_t k = 0; k < I.objects.size(); ++k) I.objects[k].lb.swap(world_out[k]);
   return GuardDecision{Verdict::make_ok(), GuardedCommand(q, std::move(previous), dt, I.sequence, false), clamped};

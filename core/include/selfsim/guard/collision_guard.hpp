@@ -26,7 +26,8 @@
 // offsets from j down to B, prismatic travel included, plus B's reach from its link
 // origin); a prismatic joint contributes |dq_j|, a mimic joint |multiplier| * |dq_leader|.
 // For each pair (A, B) with margin m and a lower bound d on its distance at s, the
-// motion is certified up to the end when d - D (1 - s) >= m, with D = D_A + D_B;
+// motion is certified up to the end when d - D (1 - s) >= m, with D = D_A + D_B (or
+// the tighter D_AB below; D_A for a link and a world object);
 // otherwise the guard advances (conservative advancement) to
 // s' = s + (d - m + tol) / D, up to which the pair cannot come closer than m - tol, and
 // measures the exact distance there; below m is a collision at s'. The endpoint is always
@@ -34,13 +35,30 @@
 // (default m / 2, and 0.1 mm when m is 0), so along the whole motion no pair comes
 // closer than m - tol and every sampled pose keeps m.
 //
+// Pair-relative sweep bound. The distance of A and B does not change when both move
+// rigidly together, so for a self pair only the joints below their lowest common ancestor
+// link L count: D_AB = D_A|L + D_B|L, where D_B|L is the sum of the terms of the joints
+// on the way from B's link up to L (a prefix of D_B's sum, nearest first; each term is
+// frame-independent, so the same argument bounds B's motion in L's frame). The guard
+// first tries the same sums with every term's crude bound (no square root) and computes
+// the tight terms only for bodies of pairs those do not clear; both are upper bounds.
+// World objects use the whole D_A (they do not move with the robot).
+//
 // Streams. Consecutive commands are close: the guard keeps, per pair, a lower bound on its
 // distance at the last approved pose (the exact distance where it measured one). A new
-// command lowers each bound by how far the two bodies' points can have moved (the rigid
-// displacement bound |dc| + r * 2 sin(theta / 2) of each body's bounding sphere) and
-// measures only the pairs whose bound no longer clears m + D. Nothing is skipped that
-// the bounds do not prove clear, so a stream never misses a collision a fresh check
-// would find.
+// command lowers each bound by how far the distance can have dropped between the two
+// endpoints: min(e_A + e_B, D_AB), with e the rigid displacement bound |dc| + r * 2
+// sin(theta / 2) of each body's bounding sphere (2 sin(theta / 2) = |R1 - R0|_F / sqrt 2,
+// computed from the difference of the rotations) and D_AB the sweep bound above, which
+// bounds every point's path and so its end displacement too (for a world pair,
+// min(e_A, D_A) less the object's own displacement when it is moved). The guard measures
+// only the pairs whose bound no longer clears m + D. Nothing is skipped that the bounds
+// do not prove clear, so a stream never misses a collision a fresh check would find.
+//
+// Incremental kinematics. A link whose joints up to the root all have, bit for bit, the
+// same values at the new target as at the previous pose keeps its pose (and its bodies
+// theirs, with e = D = 0): exactly the pose a full forward-kinematics pass would compute,
+// so this is no approximation. Intermediate motion samples are placed the same way.
 //
 // A rejected command leaves the guard at its last approved pose; submit() then hands back
 // a hold of that pose and the verdict naming the reason, for a `guard_rejected` event
