@@ -1,0 +1,1 @@
+selfsim_add_plugin(scripted_percepts SOURCES scripted_percepts.cpp LINK yaml-cpp)
