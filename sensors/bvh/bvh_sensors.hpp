@@ -91,7 +91,6 @@ class BvhStreamSensor final : public Component {
   std::deque<mocap::MocapFrame> arrived_;
   Counts counts_;
   std::vector<std::string> notices_;  // connection changes, for events on the tick thread
-  std::uint64_t line_number_ = 0;
 
   Counts reported_;
   std::optional<double> last_frame_t_;

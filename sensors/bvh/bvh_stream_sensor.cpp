@@ -4,9 +4,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
-#include <cmath>
 #include <cstring>
 
 #include "bvh_sensors.hpp"
@@ -36,28 +34,6 @@ int connect_to(const std::string& host, int port, int timeout_ms) {
     return -1;
   }
   return fd;
-}
-
-enum class LineKind { Frame, WrongCount, NonNumber };
-
-// Classifies a frame line without throwing: every token a finite number, and how many.
-LineKind classify(std::string_view line, std::size_t expected, std::vector<double>& values) {
-  values.clear();
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    if (i >= line.size()) break;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    std::string_view token = line.substr(i, j - i);
-    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-    double v = 0;
-    auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
-    if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(v)) return LineKind::NonNumber;
-    values.push_back(v);
-    i = j;
-  }
-  return values.size() == expected ? LineKind::Frame : LineKind::WrongCount;
 }
 
 }  // namespace
@@ -189,14 +165,13 @@ void BvhStreamSensor::handle_line(std::string_view line, mocap::BvhClip& clip,
                                   std::optional<mocap::SuitMapping>& mapping) {
   if (line.find_first_not_of(" \t\r") == std::string_view::npos) return;  // blank
   std::vector<double> values;
-  const LineKind kind = classify(line, clip.channel_count(), values);
+  const mocap::FrameCheck check = clip.read_frame(line, values);
   std::lock_guard lock(mutex_);
-  ++line_number_;
-  if (kind == LineKind::NonNumber) {
+  if (check == mocap::FrameCheck::NonNumber) {
     counts_.non_numbers++;
     return;
   }
-  if (kind == LineKind::WrongCount) {
+  if (check == mocap::FrameCheck::WrongCount) {
     counts_.wrong_value_counts++;
     return;
   }

@@ -318,9 +318,9 @@ std::span<const double> BvhClip::frame(std::size_t index) const {
   return std::span<const double>(values_).subspan(index * channel_count_, channel_count_);
 }
 
-std::vector<double> BvhClip::parse_frame(std::string_view line, const SourceLocation& where) const {
-  std::vector<double> values;
-  values.reserve(channel_count_);
+FrameCheck BvhClip::read_frame(std::string_view line, std::vector<double>& values,
+                              std::string* bad_token) const {
+  values.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
@@ -330,14 +330,25 @@ std::vector<double> BvhClip::parse_frame(std::string_view line, const SourceLoca
     double v = 0;
     const std::string_view token = line.substr(i, j - i);
     if (!Tokens::parse_double(token, v)) {
-      throw BvhError(where, "frame value '" + std::string(token) + "' is not a finite number");
+      if (bad_token) *bad_token = std::string(token);
+      return FrameCheck::NonNumber;
     }
     values.push_back(v);
     i = j;
   }
-  if (values.size() != channel_count_) {
-    throw BvhError(where, "a frame has " + std::to_string(values.size()) + " values, but the hierarchy declares " +
-                              std::to_string(channel_count_) + " channels");
+  return values.size() == channel_count_ ? FrameCheck::Ok : FrameCheck::WrongCount;
+}
+
+std::vector<double> BvhClip::parse_frame(std::string_view line, const SourceLocation& where) const {
+  std::vector<double> values;
+  values.reserve(channel_count_);
+  std::string bad;
+  switch (read_frame(line, values, &bad)) {
+    case FrameCheck::Ok: return values;
+    case FrameCheck::NonNumber: throw BvhError(where, "frame value '" + bad + "' is not a finite number");
+    case FrameCheck::WrongCount:
+      throw BvhError(where, "a frame has " + std::to_string(values.size()) + " values, but the hierarchy declares " +
+                                std::to_string(channel_count_) + " channels");
   }
   return values;
 }

@@ -37,6 +37,9 @@ enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Z
   return c == BvhChannel::Xrotation || c == BvhChannel::Yrotation || c == BvhChannel::Zrotation;
 }
 
+// What read_frame() found in a frame line.
+enum class FrameCheck { Ok, WrongCount, NonNumber };
+
 struct BvhJoint {
   std::string name;
   std::optional<std::size_t> parent;  // index into BvhClip::joints(); none for a root
@@ -72,6 +75,10 @@ class BvhClip {
   // Parses one frame line's values (exactly channel_count() finite numbers). Throws
   // BvhError naming `where` and what is wrong, and keeps nothing on error.
   [[nodiscard]] std::vector<double> parse_frame(std::string_view line, const SourceLocation& where) const;
+  // The same without throwing (for streams that count and skip bad lines): fills
+  // `values` and says what was wrong; `bad_token` gets the first non-number.
+  [[nodiscard]] FrameCheck read_frame(std::string_view line, std::vector<double>& values,
+                                      std::string* bad_token = nullptr) const;
   void add_frame(std::span<const double> values);
 
   // A joint's transform relative to its parent in one frame: offset, then the frame's
