@@ -175,7 +175,8 @@ TEST(Registry, ComponentKeepsItsLibraryLoadedAfterTheRegistryIsGone) {
   // The registry (and its handle on the library) is gone; the component's code must still be mapped.
   EventLog log;
   log.keep_in_memory();
-  TickContext tick(0.0, 0.01, 0, log, "echo");
+  const std::string source = "echo";
+  TickContext tick(0.0, 0.01, 0, log, source);
   echo->tick(tick);
   ASSERT_EQ(log.events().size(), 1u);
   EXPECT_EQ(log.events()[0].payload["text"], "still here");

@@ -68,9 +68,10 @@ class Setup {
 // What tick() sees: the time and a way to publish events.
 class TickContext {
  public:
-  // `source` (the component's name) must outlive the context.
+  // `source` (the component's name) must outlive the context, so a temporary is refused.
   TickContext(double t, double dt, std::uint64_t index, EventSink& events, const std::string& source)
       : t_(t), dt_(dt), index_(index), events_(events), source_(source) {}
+  TickContext(double, double, std::uint64_t, EventSink&, std::string&&) = delete;
 
   [[nodiscard]] double t() const { return t_; }    // seconds since the run started (its clock)
   [[nodiscard]] double dt() const { return dt_; }  // seconds per tick
