@@ -242,9 +242,10 @@ def make_meshes():
     meshes["brow.stl"] = transformed(capsule_down(0.004, 0.022, n=8), lambda v: (v[0], v[2] + 0.011, v[1]))
     # Nose: a small rounded wedge (visual only).
     meshes["nose.obj"] = ellipsoid(0.012, 0.015, 0.01, center=(0.0, 0.0, 0.0), n=12, stacks=6)
-    # Jaw: a wedge under the muzzle, from the jaw hinge forward.
+    # Jaw: a wedge under the muzzle, from the jaw hinge forward; low at the back, so that
+    # opening the mouth swings nothing into the neck.
     meshes["jaw.stl"] = transformed(
-        ring_solid([(-0.005, 0.030, 0.040, 0.03), (0.03, 0.035, 0.045, 0.035), (0.065, 0.022, 0.030, 0.045)],
+        ring_solid([(0.005, 0.012, 0.035, 0.012), (0.03, 0.025, 0.045, 0.03), (0.065, 0.022, 0.030, 0.045)],
                    n=14, power=2.2),
         lambda v: (v[2], v[1], -v[0] + 0.005))
     return meshes

@@ -1,0 +1,232 @@
+# Leo's pose graph: the Motor System's repertoire (DESIGN.md section 3, thesis 1.4.4).
+#
+# Format
+#   rest: POSE                 the pose the robot starts from and returns to
+#   poses:                     fixed poses: NAME: {JOINT: VALUE, ...} -- joints not named keep
+#                              the rest pose's values (the rest pose's own: 0, within the
+#                              limits) -- or
+#                              NAME: {base: OTHER, joints: {...}} to start from another pose
+#   blended:                   blended poses: NAME: {parameters: {P: [LOWER, UPPER], ...},
+#                              base: POSE, examples: [{at: [P values], joints: {...}}, ...]}
+#                              mixed by radial basis functions (r^3 plus a linear term): exact at
+#                              every example; parameters outside the ranges are refused
+#   babbling:                  ZONE: [POSE, ...], the basis set motor babbling picks from
+#   movements:                 NAME: {zone, doc, contacts: [LINK...], path: [STEP...]}
+#                              STEP: POSE or {pose, duration (s, a minimum), hold (s),
+#                              interpolation: minimum_jerk | smooth | linear}
+#                              contacts: links that may touch the movement's target object
+#
+# Every value is in radians (revolute) or metres (prismatic); the frame and the joints are
+# described in README.md beside this file. A step takes longer than its duration when a
+# joint's velocity limit needs it (the Motor System's speed parameter, 0.8 by default).
+#
+# The push examples were fitted by inverse kinematics: the right index fingertip above
+# (z = 0.07) and on (z = 0.021, 9 mm into a button whose cap top is at z = 0.03) a 5 x 5
+# grid of table points, the finger within about 10 degrees of vertical.
+
+rest: rest
+
+poses:
+  # Ready: forearms forward above the table, hands relaxed (the zero configuration hangs the
+  # hands below the table-top plane beside the pedestal, where no arm movement can start).
+  rest: {right_shoulder_pitch: 0.2, right_elbow: 1.25, left_shoulder_pitch: 0.2, left_elbow: 1.25, right_wrist_roll: 0.6,
+         left_wrist_roll: 0.6}
+  # --- right arm -----------------------------------------------------------------------
+  push_hand: {right_thumb_yaw: 0.6, right_thumb_flex: 1.0, right_middle: 1.5, right_ring: 1.5}
+  point_right: {base: push_hand, joints: {torso_pitch: 0.1, right_shoulder_pitch: 1.35, right_shoulder_roll: 0.25,
+                right_shoulder_yaw: 0.2, right_elbow: 0.15, right_wrist_roll: 0.3}}
+  wave_up: {right_shoulder_pitch: 0.6, right_shoulder_roll: 1.2, right_shoulder_yaw: -0.3, right_elbow: 1.5,
+            right_wrist_roll: -0.3}
+  wave_out: {base: wave_up, joints: {right_shoulder_yaw: -0.75}}
+  wave_in: {base: wave_up, joints: {right_shoulder_yaw: 0.1}}
+  # --- both arms ---------------------------------------------------------------------
+  reach_out: {torso_pitch: 0.25, right_shoulder_pitch: 1.2, right_shoulder_roll: 0.2, right_elbow: 0.35,
+              left_shoulder_pitch: 1.2, left_shoulder_roll: 0.2, left_elbow: 0.35, right_wrist_roll: -0.6,
+              left_wrist_roll: -0.6, neck_pitch: 0.15}
+  shrug_up: {right_shoulder_roll: 0.45, left_shoulder_roll: 0.45, right_elbow: 1.5, left_elbow: 1.5,
+             right_shoulder_yaw: -0.5, left_shoulder_yaw: -0.5, right_wrist_roll: -1.2, left_wrist_roll: -1.2,
+             neck_roll: 0.2, right_brow_inner: 0.01, left_brow_inner: 0.01, right_brow_middle: 0.008,
+             left_brow_middle: 0.008, right_mouth_corner_raise: -0.005, left_mouth_corner_raise: -0.005}
+  # --- head ----------------------------------------------------------------------------
+  nod_down: {neck_pitch: 0.15, head_pitch: 0.15}
+  nod_up: {neck_pitch: -0.1, head_pitch: -0.1}
+  # --- wiggles: a small motion of one zone, so a person sees which joints it is --------
+  wiggle_right_arm_a: {right_shoulder_pitch: 0.5, right_shoulder_roll: 0.35, right_elbow: 0.6}
+  wiggle_right_arm_b: {right_shoulder_pitch: 0.3, right_shoulder_roll: 0.15, right_elbow: 0.9}
+  wiggle_left_arm_a: {left_shoulder_pitch: 0.5, left_shoulder_roll: 0.35, left_elbow: 0.6}
+  wiggle_left_arm_b: {left_shoulder_pitch: 0.3, left_shoulder_roll: 0.15, left_elbow: 0.9}
+  wiggle_torso_a: {torso_yaw: 0.25, torso_pitch: 0.1}
+  wiggle_torso_b: {torso_yaw: -0.25, torso_pitch: 0.0}
+  wiggle_head_a: {neck_yaw: 0.35, neck_roll: 0.15}
+  wiggle_head_b: {neck_yaw: -0.35, neck_roll: -0.15}
+  wiggle_brows_a: {right_brow_inner: 0.01, right_brow_middle: 0.01, right_brow_outer: 0.01, left_brow_inner: 0.01,
+                   left_brow_middle: 0.01, left_brow_outer: 0.01}
+  wiggle_brows_b: {right_brow_inner: -0.006, right_brow_middle: -0.004, left_brow_inner: -0.006,
+                   left_brow_middle: -0.004}
+  wiggle_eyes_a: {right_upper_eyelid: 1.1, left_upper_eyelid: 1.1, right_lower_eyelid: -0.6, left_lower_eyelid: -0.6}
+  wiggle_eyes_b: {right_upper_eyelid: -0.2, left_upper_eyelid: -0.2, right_eye_yaw: 0.3, left_eye_yaw: 0.3}
+  wiggle_mouth_a: {jaw: 0.15, lower_lip: -0.008, upper_lip: 0.006}
+  wiggle_mouth_b: {right_mouth_corner_raise: 0.009, left_mouth_corner_raise: 0.009, right_mouth_corner_stretch: 0.008,
+                   left_mouth_corner_stretch: 0.008}
+  wiggle_ears_a: {right_ear_pitch: 0.7, left_ear_pitch: 0.7}
+  wiggle_ears_b: {right_ear_roll: 0.9, left_ear_roll: 0.9}
+  # --- babbling basis sets: poses spread over each zone's joint space ------------------
+  babble_right_arm_1: {right_shoulder_pitch: 1.2, right_shoulder_roll: 0.4, right_elbow: 0.4}
+  babble_right_arm_2: {right_shoulder_pitch: 0.4, right_shoulder_roll: 1.0, right_elbow: 1.2}
+  babble_right_arm_3: {right_shoulder_pitch: 2.0, right_shoulder_roll: 0.3, right_elbow: 1.0, right_shoulder_yaw: -0.4}
+  babble_right_arm_4: {right_shoulder_pitch: 0.8, right_shoulder_roll: 0.2, right_shoulder_yaw: 0.6, right_elbow: 1.6}
+  babble_left_arm_1: {left_shoulder_pitch: 1.2, left_shoulder_roll: 0.4, left_elbow: 0.4}
+  babble_left_arm_2: {left_shoulder_pitch: 0.4, left_shoulder_roll: 1.0, left_elbow: 1.2}
+  babble_left_arm_3: {left_shoulder_pitch: 2.0, left_shoulder_roll: 0.3, left_elbow: 1.0, left_shoulder_yaw: -0.4}
+  babble_left_arm_4: {left_shoulder_pitch: 0.8, left_shoulder_roll: 0.2, left_shoulder_yaw: 0.6, left_elbow: 1.6}
+  babble_torso_1: {torso_yaw: 0.22}
+  babble_torso_2: {torso_yaw: -0.22}
+  babble_torso_3: {torso_pitch: 0.3, right_elbow: 1.7, left_elbow: 1.7}
+  babble_torso_4: {torso_pitch: -0.2, torso_yaw: 0.15}
+  babble_head_1: {neck_yaw: 0.8, neck_pitch: 0.2}
+  babble_head_2: {neck_yaw: -0.8, neck_pitch: -0.2}
+  babble_head_3: {neck_roll: 0.3, head_pitch: 0.3}
+  babble_head_4: {neck_roll: -0.3, head_pitch: -0.3}
+  babble_brows_1: {right_brow_inner: 0.012, left_brow_inner: 0.012}
+  babble_brows_2: {right_brow_outer: 0.012, left_brow_outer: 0.012, right_brow_inner: -0.008, left_brow_inner: -0.008}
+  babble_brows_3: {right_brow_middle: -0.008, left_brow_middle: -0.008}
+  babble_eyes_1: {right_upper_eyelid: 1.2, left_upper_eyelid: 1.2}
+  babble_eyes_2: {right_upper_eyelid_roll: 0.35, left_upper_eyelid_roll: 0.35, right_upper_eyelid: 0.5, left_upper_eyelid: 0.5}
+  babble_eyes_3: {right_lower_eyelid: -0.8, left_lower_eyelid: -0.8, right_upper_eyelid: -0.25, left_upper_eyelid: -0.25}
+  babble_mouth_1: {jaw: 0.2}
+  babble_mouth_2: {right_mouth_corner_raise: 0.01, left_mouth_corner_raise: 0.01, right_cheek: 0.008, left_cheek: 0.008}
+  babble_mouth_3: {right_mouth_corner_raise: -0.01, left_mouth_corner_raise: -0.01, lower_lip: -0.01}
+  babble_mouth_4: {right_mouth_corner_stretch: 0.01, left_mouth_corner_stretch: 0.01, upper_lip: 0.01, nose_wrinkle: 0.005}
+  babble_ears_1: {right_ear_pitch: 0.9, left_ear_pitch: 0.9}
+  babble_ears_2: {right_ear_pitch: -0.5, left_ear_pitch: -0.5, right_ear_roll: 1.1, left_ear_roll: 1.1}
+
+blended:
+  # The fingertip 7 cm above table point (x, y).
+  push_hover:
+    parameters: {x: [0.22, 0.36], y: [-0.30, -0.04]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.300], joints: {torso_pitch: 0.0404, right_shoulder_pitch: 0.4282, right_shoulder_roll: 0.7771, right_shoulder_yaw: 0.4179, right_elbow: 0.8918, right_wrist_roll: 0.5600, right_wrist_pitch: 1.1579}}
+      - {at: [0.220, -0.235], joints: {torso_pitch: -0.0663, right_shoulder_pitch: 0.4884, right_shoulder_roll: 0.5951, right_shoulder_yaw: 0.5818, right_elbow: 0.8937, right_wrist_roll: 0.6603, right_wrist_pitch: 1.2000}}
+      - {at: [0.220, -0.170], joints: {torso_pitch: -0.1362, right_shoulder_pitch: 0.5525, right_shoulder_roll: 0.3924, right_shoulder_yaw: 0.7302, right_elbow: 0.8245, right_wrist_roll: 0.7194, right_wrist_pitch: 1.2000}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: -0.1432, right_shoulder_pitch: 0.6130, right_shoulder_roll: 0.1791, right_shoulder_yaw: 0.8322, right_elbow: 0.7439, right_wrist_roll: 0.7789, right_wrist_pitch: 1.2000}}
+      - {at: [0.220, -0.040], joints: {torso_pitch: -0.0840, right_shoulder_pitch: 0.6808, right_shoulder_roll: -0.0401, right_shoulder_yaw: 0.9095, right_elbow: 0.6693, right_wrist_roll: 0.8515, right_wrist_pitch: 1.1979}}
+      - {at: [0.255, -0.300], joints: {torso_pitch: 0.1327, right_shoulder_pitch: 0.5596, right_shoulder_roll: 0.7565, right_shoulder_yaw: 0.4118, right_elbow: 0.8583, right_wrist_roll: 0.5818, right_wrist_pitch: 1.1592}}
+      - {at: [0.255, -0.235], joints: {torso_pitch: 0.0327, right_shoulder_pitch: 0.6104, right_shoulder_roll: 0.5667, right_shoulder_yaw: 0.5608, right_elbow: 0.8448, right_wrist_roll: 0.6855, right_wrist_pitch: 1.1952}}
+      - {at: [0.255, -0.170], joints: {torso_pitch: -0.0244, right_shoulder_pitch: 0.6642, right_shoulder_roll: 0.3671, right_shoulder_yaw: 0.6930, right_elbow: 0.7853, right_wrist_roll: 0.7526, right_wrist_pitch: 1.2000}}
+      - {at: [0.255, -0.105], joints: {torso_pitch: -0.0248, right_shoulder_pitch: 0.7213, right_shoulder_roll: 0.1629, right_shoulder_yaw: 0.7952, right_elbow: 0.7208, right_wrist_roll: 0.8119, right_wrist_pitch: 1.2000}}
+      - {at: [0.255, -0.040], joints: {torso_pitch: 0.0258, right_shoulder_pitch: 0.7915, right_shoulder_roll: -0.0506, right_shoulder_yaw: 0.8825, right_elbow: 0.6433, right_wrist_roll: 0.8692, right_wrist_pitch: 1.1797}}
+      - {at: [0.290, -0.300], joints: {torso_pitch: 0.2241, right_shoulder_pitch: 0.6932, right_shoulder_roll: 0.7414, right_shoulder_yaw: 0.4071, right_elbow: 0.8340, right_wrist_roll: 0.6019, right_wrist_pitch: 1.1680}}
+      - {at: [0.290, -0.235], joints: {torso_pitch: 0.1293, right_shoulder_pitch: 0.7350, right_shoulder_roll: 0.5476, right_shoulder_yaw: 0.5485, right_elbow: 0.8090, right_wrist_roll: 0.7017, right_wrist_pitch: 1.1900}}
+      - {at: [0.290, -0.170], joints: {torso_pitch: 0.0813, right_shoulder_pitch: 0.7809, right_shoulder_roll: 0.3513, right_shoulder_yaw: 0.6698, right_elbow: 0.7582, right_wrist_roll: 0.7714, right_wrist_pitch: 1.1968}}
+      - {at: [0.290, -0.105], joints: {torso_pitch: 0.0817, right_shoulder_pitch: 0.8360, right_shoulder_roll: 0.1510, right_shoulder_yaw: 0.7720, right_elbow: 0.6968, right_wrist_roll: 0.8271, right_wrist_pitch: 1.1906}}
+      - {at: [0.290, -0.040], joints: {torso_pitch: 0.1310, right_shoulder_pitch: 0.9071, right_shoulder_roll: -0.0574, right_shoulder_yaw: 0.8594, right_elbow: 0.6282, right_wrist_roll: 0.8808, right_wrist_pitch: 1.1747}}
+      - {at: [0.325, -0.300], joints: {torso_pitch: 0.3136, right_shoulder_pitch: 0.8317, right_shoulder_roll: 0.7287, right_shoulder_yaw: 0.4047, right_elbow: 0.8125, right_wrist_roll: 0.6222, right_wrist_pitch: 1.1828}}
+      - {at: [0.325, -0.235], joints: {torso_pitch: 0.2244, right_shoulder_pitch: 0.8635, right_shoulder_roll: 0.5331, right_shoulder_yaw: 0.5385, right_elbow: 0.7821, right_wrist_roll: 0.7162, right_wrist_pitch: 1.1937}}
+      - {at: [0.325, -0.170], joints: {torso_pitch: 0.1813, right_shoulder_pitch: 0.9031, right_shoulder_roll: 0.3389, right_shoulder_yaw: 0.6539, right_elbow: 0.7343, right_wrist_roll: 0.7832, right_wrist_pitch: 1.1955}}
+      - {at: [0.325, -0.105], joints: {torso_pitch: 0.1838, right_shoulder_pitch: 0.9558, right_shoulder_roll: 0.1420, right_shoulder_yaw: 0.7526, right_elbow: 0.6790, right_wrist_roll: 0.8372, right_wrist_pitch: 1.1900}}
+      - {at: [0.325, -0.040], joints: {torso_pitch: 0.2321, right_shoulder_pitch: 1.0281, right_shoulder_roll: -0.0626, right_shoulder_yaw: 0.8384, right_elbow: 0.6182, right_wrist_roll: 0.8880, right_wrist_pitch: 1.1796}}
+      - {at: [0.360, -0.300], joints: {torso_pitch: 0.4008, right_shoulder_pitch: 0.9774, right_shoulder_roll: 0.7157, right_shoulder_yaw: 0.4056, right_elbow: 0.7881, right_wrist_roll: 0.6434, right_wrist_pitch: 1.2000}}
+      - {at: [0.360, -0.235], joints: {torso_pitch: 0.3164, right_shoulder_pitch: 0.9980, right_shoulder_roll: 0.5200, right_shoulder_yaw: 0.5327, right_elbow: 0.7550, right_wrist_roll: 0.7286, right_wrist_pitch: 1.2000}}
+      - {at: [0.360, -0.170], joints: {torso_pitch: 0.2779, right_shoulder_pitch: 1.0310, right_shoulder_roll: 0.3282, right_shoulder_yaw: 0.6412, right_elbow: 0.7124, right_wrist_roll: 0.7922, right_wrist_pitch: 1.2000}}
+      - {at: [0.360, -0.105], joints: {torso_pitch: 0.2827, right_shoulder_pitch: 1.0815, right_shoulder_roll: 0.1344, right_shoulder_yaw: 0.7354, right_elbow: 0.6645, right_wrist_roll: 0.8444, right_wrist_pitch: 1.1976}}
+      - {at: [0.360, -0.040], joints: {torso_pitch: 0.3301, right_shoulder_pitch: 1.1552, right_shoulder_roll: -0.0674, right_shoulder_yaw: 0.8183, right_elbow: 0.6092, right_wrist_roll: 0.8916, right_wrist_pitch: 1.1913}}
+  # The fingertip at z = 0.021: 9 mm into a button whose cap top is at z = 0.03.
+  push_press:
+    parameters: {x: [0.22, 0.36], y: [-0.30, -0.04]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.300], joints: {torso_pitch: 0.1675, right_shoulder_pitch: 0.3797, right_shoulder_roll: 0.7092, right_shoulder_yaw: 0.3606, right_elbow: 0.7912, right_wrist_roll: 0.5460, right_wrist_pitch: 0.9575}}
+      - {at: [0.220, -0.235], joints: {torso_pitch: 0.0603, right_shoulder_pitch: 0.4288, right_shoulder_roll: 0.5405, right_shoulder_yaw: 0.5184, right_elbow: 0.8019, right_wrist_roll: 0.6835, right_wrist_pitch: 1.0024}}
+      - {at: [0.220, -0.170], joints: {torso_pitch: -0.0027, right_shoulder_pitch: 0.4885, right_shoulder_roll: 0.3507, right_shoulder_yaw: 0.6595, right_elbow: 0.7515, right_wrist_roll: 0.7823, right_wrist_pitch: 1.0259}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: -0.0102, right_shoulder_pitch: 0.5537, right_shoulder_roll: 0.1477, right_shoulder_yaw: 0.7771, right_elbow: 0.6717, right_wrist_roll: 0.8593, right_wrist_pitch: 1.0228}}
+      - {at: [0.220, -0.040], joints: {torso_pitch: 0.0438, right_shoulder_pitch: 0.6290, right_shoulder_roll: -0.0659, right_shoulder_yaw: 0.8762, right_elbow: 0.5801, right_wrist_roll: 0.9336, right_wrist_pitch: 0.9978}}
+      - {at: [0.255, -0.300], joints: {torso_pitch: 0.2539, right_shoulder_pitch: 0.5099, right_shoulder_roll: 0.7024, right_shoulder_yaw: 0.3594, right_elbow: 0.7797, right_wrist_roll: 0.5648, right_wrist_pitch: 0.9756}}
+      - {at: [0.255, -0.235], joints: {torso_pitch: 0.1528, right_shoulder_pitch: 0.5541, right_shoulder_roll: 0.5253, right_shoulder_yaw: 0.5084, right_elbow: 0.7730, right_wrist_roll: 0.6963, right_wrist_pitch: 1.0050}}
+      - {at: [0.255, -0.170], joints: {torso_pitch: 0.0975, right_shoulder_pitch: 0.6074, right_shoulder_roll: 0.3361, right_shoulder_yaw: 0.6414, right_elbow: 0.7223, right_wrist_roll: 0.7927, right_wrist_pitch: 1.0187}}
+      - {at: [0.255, -0.105], joints: {torso_pitch: 0.0948, right_shoulder_pitch: 0.6690, right_shoulder_roll: 0.1382, right_shoulder_yaw: 0.7555, right_elbow: 0.6527, right_wrist_roll: 0.8695, right_wrist_pitch: 1.0155}}
+      - {at: [0.255, -0.040], joints: {torso_pitch: 0.1479, right_shoulder_pitch: 0.7440, right_shoulder_roll: -0.0688, right_shoulder_yaw: 0.8558, right_elbow: 0.5763, right_wrist_roll: 0.9420, right_wrist_pitch: 1.0004}}
+      - {at: [0.290, -0.300], joints: {torso_pitch: 0.3390, right_shoulder_pitch: 0.6422, right_shoulder_roll: 0.6987, right_shoulder_yaw: 0.3591, right_elbow: 0.7746, right_wrist_roll: 0.5841, right_wrist_pitch: 1.0007}}
+      - {at: [0.290, -0.235], joints: {torso_pitch: 0.2440, right_shoulder_pitch: 0.6805, right_shoulder_roll: 0.5158, right_shoulder_yaw: 0.5005, right_elbow: 0.7564, right_wrist_roll: 0.7088, right_wrist_pitch: 1.0176}}
+      - {at: [0.290, -0.170], joints: {torso_pitch: 0.1947, right_shoulder_pitch: 0.7282, right_shoulder_roll: 0.3270, right_shoulder_yaw: 0.6270, right_elbow: 0.7068, right_wrist_roll: 0.8019, right_wrist_pitch: 1.0243}}
+      - {at: [0.290, -0.105], joints: {torso_pitch: 0.1947, right_shoulder_pitch: 0.7871, right_shoulder_roll: 0.1325, right_shoulder_yaw: 0.7381, right_elbow: 0.6446, right_wrist_roll: 0.8770, right_wrist_pitch: 1.0217}}
+      - {at: [0.290, -0.040], joints: {torso_pitch: 0.2459, right_shoulder_pitch: 0.8625, right_shoulder_roll: -0.0703, right_shoulder_yaw: 0.8378, right_elbow: 0.5781, right_wrist_roll: 0.9467, right_wrist_pitch: 1.0141}}
+      - {at: [0.325, -0.300], joints: {torso_pitch: 0.4224, right_shoulder_pitch: 0.7796, right_shoulder_roll: 0.6958, right_shoulder_yaw: 0.3604, right_elbow: 0.7702, right_wrist_roll: 0.6043, right_wrist_pitch: 1.0307}}
+      - {at: [0.325, -0.235], joints: {torso_pitch: 0.3329, right_shoulder_pitch: 0.8104, right_shoulder_roll: 0.5089, right_shoulder_yaw: 0.4947, right_elbow: 0.7452, right_wrist_roll: 0.7212, right_wrist_pitch: 1.0376}}
+      - {at: [0.325, -0.170], joints: {torso_pitch: 0.2884, right_shoulder_pitch: 0.8527, right_shoulder_roll: 0.3207, right_shoulder_yaw: 0.6155, right_elbow: 0.6974, right_wrist_roll: 0.8100, right_wrist_pitch: 1.0394}}
+      - {at: [0.325, -0.105], joints: {torso_pitch: 0.2903, right_shoulder_pitch: 0.9093, right_shoulder_roll: 0.1285, right_shoulder_yaw: 0.7232, right_elbow: 0.6409, right_wrist_roll: 0.8824, right_wrist_pitch: 1.0374}}
+      - {at: [0.325, -0.040], joints: {torso_pitch: 0.3395, right_shoulder_pitch: 0.9855, right_shoulder_roll: -0.0715, right_shoulder_yaw: 0.8208, right_elbow: 0.5811, right_wrist_roll: 0.9482, right_wrist_pitch: 1.0351}}
+      - {at: [0.360, -0.300], joints: {torso_pitch: 0.5000, right_shoulder_pitch: 0.9257, right_shoulder_roll: 0.6895, right_shoulder_yaw: 0.3650, right_elbow: 0.7565, right_wrist_roll: 0.6263, right_wrist_pitch: 1.0612}}
+      - {at: [0.360, -0.235], joints: {torso_pitch: 0.4199, right_shoulder_pitch: 0.9456, right_shoulder_roll: 0.5027, right_shoulder_yaw: 0.4911, right_elbow: 0.7341, right_wrist_roll: 0.7337, right_wrist_pitch: 1.0627}}
+      - {at: [0.360, -0.170], joints: {torso_pitch: 0.3795, right_shoulder_pitch: 0.9822, right_shoulder_roll: 0.3151, right_shoulder_yaw: 0.6062, right_elbow: 0.6894, right_wrist_roll: 0.8171, right_wrist_pitch: 1.0609}}
+      - {at: [0.360, -0.105], joints: {torso_pitch: 0.3827, right_shoulder_pitch: 1.0366, right_shoulder_roll: 0.1248, right_shoulder_yaw: 0.7099, right_elbow: 0.6376, right_wrist_roll: 0.8857, right_wrist_pitch: 1.0594}}
+      - {at: [0.360, -0.040], joints: {torso_pitch: 0.4303, right_shoulder_pitch: 1.1140, right_shoulder_roll: -0.0734, right_shoulder_yaw: 0.8042, right_elbow: 0.5825, right_wrist_roll: 0.9470, right_wrist_pitch: 1.0607}}
+
+babbling:
+  right_arm: [babble_right_arm_1, babble_right_arm_2, babble_right_arm_3, babble_right_arm_4]
+  left_arm: [babble_left_arm_1, babble_left_arm_2, babble_left_arm_3, babble_left_arm_4]
+  torso: [babble_torso_1, babble_torso_2, babble_torso_3, babble_torso_4]
+  head: [babble_head_1, babble_head_2, babble_head_3, babble_head_4]
+  brows: [babble_brows_1, babble_brows_2, babble_brows_3]
+  eyes: [babble_eyes_1, babble_eyes_2, babble_eyes_3]
+  mouth: [babble_mouth_1, babble_mouth_2, babble_mouth_3, babble_mouth_4]
+  ears: [babble_ears_1, babble_ears_2]
+
+movements:
+  push:
+    zone: right_arm
+    doc: Press the table point (x, y) with the right index fingertip (a button's top), then lift off.
+    contacts: [right_index_finger_distal, right_index_finger]
+    path:
+      - {pose: push_hand, duration: 0.4}
+      - {pose: push_hover, duration: 1.2}
+      - {pose: push_press, duration: 0.6, hold: 0.3}
+      - {pose: push_hover, duration: 0.5}
+      - {pose: rest, duration: 1.2}
+  point:
+    zone: right_arm
+    doc: Point ahead, across the table, with the right index finger.
+    path:
+      - {pose: push_hand, duration: 0.4}
+      - {pose: point_right, duration: 1.0, hold: 1.0}
+      - {pose: rest, duration: 1.0}
+  wave:
+    zone: right_arm
+    doc: Raise the right hand and wave it three times.
+    path:
+      - {pose: wave_up, duration: 1.0}
+      - {pose: wave_out, duration: 0.4, interpolation: smooth}
+      - {pose: wave_in, duration: 0.4, interpolation: smooth}
+      - {pose: wave_out, duration: 0.4, interpolation: smooth}
+      - {pose: wave_in, duration: 0.4, interpolation: smooth}
+      - {pose: wave_out, duration: 0.4, interpolation: smooth}
+      - {pose: wave_up, duration: 0.3}
+      - {pose: rest, duration: 1.0}
+  reach:
+    zone: arms
+    doc: Lean forward and reach both arms toward the person, palms up.
+    path:
+      - {pose: reach_out, duration: 1.2, hold: 0.8}
+      - {pose: rest, duration: 1.2}
+  nod:
+    zone: head
+    doc: Nod twice.
+    path:
+      - {pose: nod_down, duration: 0.35}
+      - {pose: nod_up, duration: 0.35}
+      - {pose: nod_down, duration: 0.35}
+      - {pose: rest, duration: 0.4}
+  shrug:
+    zone: arms
+    doc: Shrug, palms up, head tilted, brows raised.
+    path:
+      - {pose: shrug_up, duration: 0.8, hold: 0.6}
+      - {pose: rest, duration: 0.8}
+  wiggle_right_arm: {zone: right_arm, doc: Wiggle the right arm., path: [wiggle_right_arm_a, wiggle_right_arm_b, wiggle_right_arm_a, rest]}
+  wiggle_left_arm: {zone: left_arm, doc: Wiggle the left arm., path: [wiggle_left_arm_a, wiggle_left_arm_b, wiggle_left_arm_a, rest]}
+  wiggle_torso: {zone: torso, doc: Wiggle the torso., path: [wiggle_torso_a, wiggle_torso_b, wiggle_torso_a, rest]}
+  wiggle_head: {zone: head, doc: Wiggle the head., path: [wiggle_head_a, wiggle_head_b, wiggle_head_a, rest]}
+  wiggle_brows: {zone: brows, doc: Wiggle the brows., path: [wiggle_brows_a, wiggle_brows_b, wiggle_brows_a, rest]}
+  wiggle_eyes: {zone: eyes, doc: Wiggle the eyes and lids., path: [wiggle_eyes_a, wiggle_eyes_b, wiggle_eyes_a, rest]}
+  wiggle_mouth: {zone: mouth, doc: Wiggle the mouth., path: [wiggle_mouth_a, wiggle_mouth_b, wiggle_mouth_a, rest]}
+  wiggle_ears: {zone: ears, doc: Wiggle the ears., path: [wiggle_ears_a, wiggle_ears_b, wiggle_ears_a, rest]}

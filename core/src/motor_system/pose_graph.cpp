@@ -1,0 +1,439 @@
+// PoseGraph: the YAML reader and the two views.
+#include "selfsim/motor_system/pose_graph.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "selfsim/motor_system/error.hpp"
+#include "selfsim/util/nearest.hpp"
+
+namespace selfsim::motor_system {
+
+const char* to_string(Interpolation interpolation) noexcept {
+  switch (interpolation) {
+    case Interpolation::MinimumJerk: return "minimum_jerk";
+    case Interpolation::Smooth: return "smooth";
+    case Interpolation::Linear: return "linear";
+  }
+  return "?";
+}
+
+double interpolate(Interpolation interpolation, double tau) noexcept {
+  tau = std::clamp(tau, 0.0, 1.0);
+  switch (interpolation) {
+    case Interpolation::MinimumJerk: return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+    case Interpolation::Smooth: return tau * tau * (3.0 - 2.0 * tau);
+    case Interpolation::Linear: return tau;
+  }
+  return tau;
+}
+
+double peak_speed_factor(Interpolation interpolation) noexcept {
+  switch (interpolation) {
+    case Interpolation::MinimumJerk: return 1.875;
+    case Interpolation::Smooth: return 1.5;
+    case Interpolation::Linear: return 1.0;
+  }
+  return 1.0;
+}
+
+std::optional<std::size_t> PoseGraph::find_pose(std::string_view name) const {
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    if (poses_[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> PoseGraph::find_movement(std::string_view name) const {
+  for (std::size_t i = 0; i < movements_.size(); ++i) {
+    if (movements_[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> PoseGraph::pose_names() const {
+  std::vector<std::string> out;
+  for (const auto& p : poses_) out.push_back(p.name);
+  return out;
+}
+
+std::vector<std::string> PoseGraph::movement_names() const {
+  std::vector<std::string> out;
+  for (const auto& m : movements_) out.push_back(m.name);
+  return out;
+}
+
+const std::vector<std::size_t>& PoseGraph::pose_successors(std::size_t pose) const { return pose_successors_.at(pose); }
+const std::vector<std::size_t>& PoseGraph::movement_successors(std::size_t movement) const {
+  return movement_successors_.at(movement);
+}
+const std::vector<std::size_t>& PoseGraph::movements_through(std::size_t pose) const {
+  return movements_through_.at(pose);
+}
+
+std::string PoseGraph::configuration(std::size_t pose, const PoseParameters& parameters,
+                                     Eigen::Ref<Eigen::VectorXd> out) const {
+  const Pose& p = poses_.at(pose);
+  if (!p.blended()) {
+    out = p.configuration;
+    return {};
+  }
+  const auto& ranges = p.blend->ranges();
+  Eigen::VectorXd values(static_cast<Eigen::Index>(ranges.size()));
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    auto it = parameters.find(ranges[k].name);
+    if (it == parameters.end()) {
+      return "blended pose '" + p.name + "' needs parameter '" + ranges[k].name + "'";
+    }
+    values[static_cast<Eigen::Index>(k)] = it->second;
+  }
+  if (std::string problem = p.blend->check(values); !problem.empty()) return problem;
+  p.blend->evaluate(values, out);
+  return {};
+}
+
+void PoseGraph::build_views() {
+  const std::size_t n = poses_.size();
+  std::vector<std::set<std::size_t>> succ(n);
+  std::vector<std::set<std::size_t>> through(n);
+  std::set<std::size_t> entries, exits;
+  for (std::size_t m = 0; m < movements_.size(); ++m) {
+    const auto& steps = movements_[m].steps;
+    for (std::size_t s = 0; s < steps.size(); ++s) {
+      through[steps[s].pose].insert(m);
+      if (s > 0) succ[steps[s - 1].pose].insert(steps[s].pose);
+    }
+    entries.insert(steps.front().pose);
+    exits.insert(steps.back().pose);
+  }
+  exits.insert(rest_);
+  for (std::size_t from : exits) {
+    for (std::size_t to : entries) {
+      if (from != to) succ[from].insert(to);
+    }
+  }
+  pose_successors_.assign(n, {});
+  movements_through_.assign(n, {});
+  for (std::size_t i = 0; i < n; ++i) {
+    pose_successors_[i].assign(succ[i].begin(), succ[i].end());
+    movements_through_[i].assign(through[i].begin(), through[i].end());
+  }
+  movement_successors_.assign(movements_.size(), {});
+  for (std::size_t a = 0; a < movements_.size(); ++a) {
+    const std::size_t last = movements_[a].steps.back().pose;
+    for (std::size_t b = 0; b < movements_.size(); ++b) {
+      const std::size_t first = movements_[b].steps.front().pose;
+      const auto& s = pose_successors_[last];
+      if (last == first || std::binary_search(s.begin(), s.end(), first)) movement_successors_[a].push_back(b);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// The reader.
+
+class PoseGraphReader {
+ public:
+  PoseGraphReader(std::string source, const robot::RobotModel& model) : source_(std::move(source)), model_(model) {}
+
+  PoseGraph read(const YAML::Node& root) {
+    PoseGraph g;
+    g.dof_ = model_.dof();
+    if (!root.IsMap()) fail(root, "a pose graph file must be a mapping with poses and movements");
+    check_keys(root, {"robot", "rest", "poses", "blended", "babbling", "movements"}, "the pose graph");
+    const YAML::Node poses = root["poses"];
+    if (!poses || !poses.IsMap() || poses.size() == 0) fail(root, "the pose graph needs a 'poses' mapping with at least one pose");
+    // Fixed poses may build on one another ('base'), so read them in dependency order.
+    for (const auto& kv : poses) declare(kv.first, g);
+    // Joints a pose does not name keep the rest pose's values, so the rest pose comes first.
+    rest_name_ = root["rest"] ? scalar(root["rest"], "rest") : std::string("rest");
+    (void)pose_ref(root["rest"] ? root["rest"] : poses, rest_name_, g);
+    resolve(rest_name_, poses, g);
+    for (const auto& kv : poses) resolve(kv.first.as<std::string>(), poses, g);
+    if (const YAML::Node blended = root["blended"]) {
+      if (!blended.IsMap()) fail(blended, "'blended' must be a mapping from names to blended poses");
+      for (const auto& kv : blended) {
+        declare(kv.first, g);
+        read_blend(kv.first.as<std::string>(), kv.second, g);
+      }
+    }
+    g.rest_ = *g.find_pose(rest_name_);
+    if (const YAML::Node babbling = root["babbling"]) read_babbling(babbling, g);
+    const YAML::Node movements = root["movements"];
+    if (!movements || !movements.IsMap() || movements.size() == 0) {
+      fail(root, "the pose graph needs a 'movements' mapping with at least one movement");
+    }
+    for (const auto& kv : movements) read_movement(kv.first, kv.second, g);
+    g.build_views();
+    return g;
+  }
+
+ private:
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    const YAML::Mark mark = node ? node.Mark() : YAML::Mark::null_mark();
+    throw InputError(SourceLocation{source_, mark.is_null() ? 0 : mark.line + 1, mark.is_null() ? 0 : mark.column + 1},
+                     message);
+  }
+
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& known, const std::string& what) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string message = "unknown key '" + key + "' in " + what;
+      if (auto near = nearest_name(key, known)) message += " (did you mean '" + *near + "'?)";
+      fail(kv.first, message);
+    }
+  }
+
+  std::string scalar(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, "'" + what + "' must be a name");
+    return node.Scalar();
+  }
+
+  double number(const YAML::Node& node, const std::string& what) const {
+    double v = 0.0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
+      fail(node, what + " must be a finite number");
+    }
+    return v;
+  }
+
+  void declare(const YAML::Node& key, PoseGraph& g) {
+    const std::string name = key.as<std::string>();
+    if (name.empty()) fail(key, "a pose needs a name");
+    if (g.find_pose(name)) fail(key, "pose '" + name + "' is defined twice");
+    Pose p;
+    p.name = name;
+    g.poses_.push_back(std::move(p));
+    marks_[name] = key;
+  }
+
+  std::size_t pose_ref(const YAML::Node& at, const std::string& name, const PoseGraph& g) const {
+    if (auto i = g.find_pose(name)) return *i;
+    std::string message = "unknown pose '" + name + "'";
+    if (auto near = nearest_name(name, g.pose_names())) message += " (did you mean '" + *near + "'?)";
+    fail(at, message);
+  }
+
+  // Joint values over a base configuration; checks names and limits.
+  Eigen::VectorXd joints(const YAML::Node& map, Eigen::VectorXd base, const std::string& owner) const {
+    if (!map.IsMap()) fail(map, owner + ": joint values must be a mapping from joint names to positions");
+    for (const auto& kv : map) {
+      const std::string joint = kv.first.as<std::string>();
+      const auto dof = model_.find_dof(joint);
+      if (!dof) {
+        // A fixed or mimic joint is a joint of the robot, however close its name is to another's.
+        if (model_.find_joint(joint)) fail(kv.first, owner + ": joint '" + joint + "' does not move on its own (fixed or mimic)");
+        std::string message = owner + ": unknown joint '" + joint + "' (robot " + model_.name() + ")";
+        if (auto near = nearest_name(joint, model_.dof_names())) message += " (did you mean '" + *near + "'?)";
+        fail(kv.first, message);
+      }
+      const double v = number(kv.second, owner + ": " + joint);
+      const auto k = static_cast<Eigen::Index>(*dof);
+      if (v < model_.lower_limits()[k] || v > model_.upper_limits()[k]) {
+        std::ostringstream m;
+        m << owner << ": " << joint << " = " << v << " is outside its limits [" << model_.lower_limits()[k] << ", "
+          << model_.upper_limits()[k] << "]";
+        fail(kv.second, m.str());
+      }
+      base[k] = v;
+    }
+    return base;
+  }
+
+  void resolve(const std::string& name, const YAML::Node& poses, PoseGraph& g) {
+    Pose& p = g.poses_[*g.find_pose(name)];
+    if (static_cast<std::size_t>(p.configuration.size()) == g.dof_) return;
+    if (resolving_.count(name)) fail(marks_[name], "pose '" + name + "' is its own base (a cycle of 'base')");
+    resolving_.insert(name);
+    const YAML::Node node = poses[name];
+    Eigen::VectorXd base = name == rest_name_ ? model_.neutral_configuration() : rest_configuration(g);
+    YAML::Node values = node;
+    if (node.IsNull()) values = YAML::Node(YAML::NodeType::Map);
+    if (node.IsMap() && (node["joints"] || node["base"])) {
+      check_keys(node, {"base", "joints"}, "pose '" + name + "'");
+      if (node["base"]) {
+        // Every other pose starts from the rest pose, so the rest pose cannot start from one.
+        if (name == rest_name_) fail(node["base"], "the rest pose '" + name + "' cannot have a base: the other poses start from it");
+        const std::string base_name = scalar(node["base"], "base");
+        const std::size_t b = pose_ref(node["base"], base_name, g);
+        resolve(base_name, poses, g);
+        base = g.poses_[b].configuration;
+      }
+      values = node["joints"] ? node["joints"] : YAML::Node(YAML::NodeType::Map);
+    }
+    g.poses_[*g.find_pose(name)].configuration = joints(values, base, "pose '" + name + "'");
+    resolving_.erase(name);
+  }
+
+  void read_blend(const std::string& name, const YAML::Node& node, PoseGraph& g) {
+    const std::string owner = "blended pose '" + name + "'";
+    if (!node.IsMap()) fail(node, owner + " must be a mapping with parameters and examples");
+    check_keys(node, {"parameters", "examples", "base"}, owner);
+    const YAML::Node params = node["parameters"];
+    if (!params || !params.IsMap() || params.size() == 0) {
+      fail(node, owner + " needs 'parameters': a mapping from each parameter to its range [lower, upper]");
+    }
+    std::vector<ParameterRange> ranges;
+    for (const auto& kv : params) {
+      const YAML::Node& r = kv.second;
+      if (!r.IsSequence() || r.size() != 2) fail(r, owner + ": the range of '" + kv.first.as<std::string>() + "' must be [lower, upper]");
+      ParameterRange range{kv.first.as<std::string>(), number(r[0], "a range bound"), number(r[1], "a range bound")};
+      if (!(range.upper > range.lower)) fail(r, owner + ": the range of '" + range.name + "' is empty (lower >= upper)");
+      ranges.push_back(range);
+    }
+    Eigen::VectorXd base = rest_configuration(g);
+    if (node["base"]) {
+      const std::string base_name = scalar(node["base"], "base");
+      const std::size_t b = pose_ref(node["base"], base_name, g);
+      if (g.poses_[b].blended()) fail(node["base"], owner + ": its base must be a fixed pose");
+      base = g.poses_[b].configuration;
+    }
+    const YAML::Node examples = node["examples"];
+    if (!examples || !examples.IsSequence() || examples.size() == 0) fail(node, owner + " needs a list of 'examples'");
+    std::vector<BlendExample> list;
+    for (std::size_t i = 0; i < examples.size(); ++i) {
+      const YAML::Node e = examples[i];
+      const std::string where = owner + ", example " + std::to_string(i + 1);
+      if (!e.IsMap()) fail(e, where + " must be a mapping with 'at' and 'joints'");
+      check_keys(e, {"at", "joints"}, where);
+      const YAML::Node at = e["at"];
+      if (!at || !at.IsSequence() || at.size() != ranges.size()) {
+        fail(e, where + ": 'at' must list " + std::to_string(ranges.size()) + " parameter values");
+      }
+      BlendExample ex;
+      ex.parameters.resize(static_cast<Eigen::Index>(ranges.size()));
+      for (std::size_t k = 0; k < ranges.size(); ++k) {
+        const double v = number(at[k], where + ": " + ranges[k].name);
+        if (v < ranges[k].lower || v > ranges[k].upper) fail(at[k], where + ": " + ranges[k].name + " is outside its range");
+        ex.parameters[static_cast<Eigen::Index>(k)] = v;
+      }
+      if (!e["joints"]) fail(e, where + " needs 'joints'");
+      ex.configuration = joints(e["joints"], base, where);
+      list.push_back(std::move(ex));
+    }
+    try {
+      g.poses_[*g.find_pose(name)].blend.emplace(name, std::move(ranges), std::move(list));
+    } catch (const MotorError& e) {
+      fail(node, e.what());
+    }
+  }
+
+  void read_babbling(const YAML::Node& node, PoseGraph& g) {
+    if (!node.IsMap()) fail(node, "'babbling' must be a mapping from zones to lists of poses");
+    for (const auto& kv : node) {
+      const std::string zone = kv.first.as<std::string>();
+      if (!kv.second.IsSequence() || kv.second.size() == 0) fail(kv.second, "babbling zone '" + zone + "' needs a list of poses");
+      auto& list = g.babbling_[zone];
+      for (const auto& item : kv.second) {
+        const std::size_t p = pose_ref(item, scalar(item, "a babbling pose"), g);
+        if (g.poses_[p].blended()) fail(item, "babbling pose '" + g.poses_[p].name + "' must be a fixed pose");
+        g.poses_[p].zone = zone;
+        list.push_back(p);
+      }
+    }
+  }
+
+  void read_movement(const YAML::Node& key, const YAML::Node& node, PoseGraph& g) {
+    Movement m;
+    m.name = key.as<std::string>();
+    const std::string owner = "movement '" + m.name + "'";
+    if (g.find_movement(m.name)) fail(key, owner + " is defined twice");
+    if (!node.IsMap()) fail(node.IsNull() ? key : node, owner + " must be a mapping with a 'path'");  // a null node marks the next token
+    check_keys(node, {"zone", "doc", "contacts", "path"}, owner);
+    if (node["zone"]) m.zone = scalar(node["zone"], "zone");
+    if (node["doc"]) m.doc = scalar(node["doc"], "doc");
+    if (const YAML::Node contacts = node["contacts"]) {
+      if (!contacts.IsSequence()) fail(contacts, owner + ": 'contacts' must be a list of link names");
+      for (const auto& c : contacts) {
+        const std::string link = scalar(c, "a contact link");
+        if (!model_.find_link(link)) {
+          std::vector<std::string> links;
+          for (const auto& l : model_.links()) links.push_back(l.name);
+          std::string message = owner + ": unknown link '" + link + "' in contacts";
+          if (auto near = nearest_name(link, links)) message += " (did you mean '" + *near + "'?)";
+          fail(c, message);
+        }
+        m.contacts.push_back(link);
+      }
+    }
+    const YAML::Node path = node["path"];
+    if (!path || !path.IsSequence() || path.size() == 0) fail(path ? path : node, owner + " has no path: give 'path', a list of steps");
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const YAML::Node s = path[i];
+      const std::string where = owner + ", step " + std::to_string(i + 1);
+      MovementStep step;
+      if (s.IsScalar()) {
+        step.pose = pose_ref(s, s.Scalar(), g);
+      } else if (s.IsMap()) {
+        check_keys(s, {"pose", "duration", "hold", "interpolation"}, where);
+        if (!s["pose"]) fail(s, where + " needs a 'pose'");
+        step.pose = pose_ref(s["pose"], scalar(s["pose"], "pose"), g);
+        if (s["duration"]) {
+          step.duration = number(s["duration"], where + ": duration");
+          if (!(step.duration > 0.0)) fail(s["duration"], where + ": duration must be positive");
+        }
+        if (s["hold"]) {
+          step.hold = number(s["hold"], where + ": hold");
+          if (step.hold < 0.0) fail(s["hold"], where + ": hold must not be negative");
+        }
+        if (s["interpolation"]) {
+          const std::string kind = scalar(s["interpolation"], "interpolation");
+          const std::vector<std::string> kinds{"minimum_jerk", "smooth", "linear"};
+          if (kind == "minimum_jerk") step.interpolation = Interpolation::MinimumJerk;
+          else if (kind == "smooth") step.interpolation = Interpolation::Smooth;
+          else if (kind == "linear") step.interpolation = Interpolation::Linear;
+          else {
+            std::string message = where + ": unknown interpolation '" + kind + "' (minimum_jerk, smooth or linear)";
+            fail(s["interpolation"], message);
+          }
+        }
+      } else {
+        fail(s, where + " must be a pose name or a mapping with 'pose'");
+      }
+      const Pose& pose = g.poses_[step.pose];
+      if (pose.blended()) {
+        for (const auto& r : pose.blend->ranges()) {
+          if (std::find(m.parameters.begin(), m.parameters.end(), r.name) == m.parameters.end()) m.parameters.push_back(r.name);
+        }
+      }
+      m.steps.push_back(step);
+    }
+    g.movements_.push_back(std::move(m));
+  }
+
+  const Eigen::VectorXd& rest_configuration(const PoseGraph& g) const {
+    return g.poses_[*g.find_pose(rest_name_)].configuration;
+  }
+
+  std::string source_;
+  std::string rest_name_;
+  const robot::RobotModel& model_;
+  std::map<std::string, YAML::Node> marks_;
+  std::set<std::string> resolving_;
+};
+
+PoseGraph PoseGraph::parse(const std::string& yaml, const std::string& source, const robot::RobotModel& model) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(SourceLocation{source, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+                     "malformed YAML: " + e.msg);
+  }
+  return PoseGraphReader(source, model).read(root);
+}
+
+PoseGraph PoseGraph::load(const std::filesystem::path& file, const robot::RobotModel& model) {
+  std::ifstream in(file);
+  if (!in) throw Error("cannot read the pose graph file " + file.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), file.string(), model);
+}
+
+}  // namespace selfsim::motor_system

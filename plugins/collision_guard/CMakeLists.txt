@@ -1,0 +1,1 @@
+selfsim_add_plugin(collision_guard SOURCES guard_component.cpp)

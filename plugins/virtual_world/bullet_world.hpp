@@ -1,0 +1,76 @@
+// BulletWorld: the VirtualWorld of the `world.virtual` plugin. It owns the Bullet scene
+// (BulletScene), the button logic (ButtonLogic), the robot's joints and link poses, and
+// the human's parts. step() applies the joints and poses set since the last step, finds
+// how far each button is pushed, toggles and locks buttons, and reports what happened as
+// events. Construction checks the world: objects that overlap, buttons that do not stand
+// on the table, and a robot whose initial pose reaches into anything are refused.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bullet_scene.hpp"
+#include "button_logic.hpp"
+#include "selfsim/robot/robot_model.hpp"
+#include "selfsim/world/virtual_world.hpp"
+#include "world_file.hpp"
+
+namespace selfsim::world {
+
+// One event of a step, for the component to emit.
+struct WorldEvent {
+  std::string type;  // world_ready, button_toggled, button_blocked, button_lock_changed
+  nlohmann::json payload;
+};
+
+class BulletWorld final : public VirtualWorld {
+ public:
+  // How deep (m) two objects may reach into each other before the world is refused:
+  // touching (a button standing on the table) is fine.
+  static constexpr double kOverlapTolerance = 0.001;
+
+  // `model` may be null: a world without a robot. Throws WorldError listing every overlap
+  // (naming both objects and where they are written) and every bad initial joint.
+  BulletWorld(WorldFile file, std::shared_ptr<const robot::RobotModel> model);
+  ~BulletWorld() override;
+
+  // One step at run time `t`; appends its events (world_ready on the first step).
+  void step(double t, std::vector<WorldEvent>& events);
+
+  // --- VirtualWorld ---
+  [[nodiscard]] const WorldState& state() const override { return state_; }
+  void set_robot_joints(const Eigen::Ref<const Eigen::VectorXd>& q) override;
+  void set_human_part(std::string_view part, const Eigen::Isometry3d& pose) override;
+  [[nodiscard]] std::vector<std::string> human_parts() const override;
+  [[nodiscard]] std::vector<guard::WorldObject> obstacles() const override;
+
+  [[nodiscard]] const WorldFile& file() const { return file_; }
+  [[nodiscard]] const robot::RobotModel* model() const { return model_.get(); }
+  // Every link's pose after the last step (empty without a robot).
+  [[nodiscard]] const std::vector<Eigen::Isometry3d>& link_poses() const { return link_poses_; }
+  // The end of a human part that is highest now (cylinders: the upper end of the axis;
+  // boxes and spheres: the centre), e.g. the shoulder end of the upper arm.
+  [[nodiscard]] Eigen::Vector3d human_part_top(std::size_t part) const;
+  // The world as world_ready reports it: every object with its pose and size.
+  [[nodiscard]] nlohmann::json describe() const;
+
+ private:
+  void refresh_state(double t);
+
+  WorldFile file_;
+  std::shared_ptr<const robot::RobotModel> model_;
+  BulletScene scene_;
+  ButtonLogic logic_;
+  Eigen::VectorXd requested_q_;  // set_robot_joints, applied at the next step
+  std::vector<Eigen::Isometry3d> human_requested_;
+  std::vector<Eigen::Isometry3d> link_poses_;
+  std::vector<BulletScene::Reach> reach_;
+  std::vector<ButtonEvent> button_events_;
+  std::vector<double> cap_depth_;  // where the scene's caps are
+  WorldState state_;
+  bool announced_ = false;
+};
+
+}  // namespace selfsim::world

@@ -1,0 +1,50 @@
+#include "ground_truth_view.hpp"
+
+#include <algorithm>
+
+namespace selfsim::world {
+
+namespace sa = segmentable_actions;
+
+GroundTruthView::GroundTruthView(const WorldState& state) {
+  for (const auto& b : state.buttons) {
+    sa::WorldObject o;
+    o.id = b.id;
+    o.object_class = b.locks.empty() ? "button" : "lock";
+    o.position = b.top - Eigen::Vector3d(0, 0, b.depth);
+    o.properties.emplace("lit", Value{b.on});
+    o.properties.emplace("locked", Value{b.locked});
+    o.properties.emplace("color", Value{b.color});
+    if (!b.locked_by.empty()) o.properties.emplace("lock_of", Value{ObjectRef{b.locked_by}});
+    objects_.push_back(std::move(o));
+  }
+}
+
+void GroundTruthView::update(const WorldState& state, const std::optional<sa::AgentState>& robot,
+                             const std::optional<sa::AgentState>& human) {
+  for (std::size_t i = 0; i < objects_.size() && i < state.buttons.size(); ++i) {
+    const ButtonState& b = state.buttons[i];
+    sa::WorldObject& o = objects_[i];
+    o.position = b.top - Eigen::Vector3d(0, 0, b.depth);
+    o.properties.find("lit")->second = b.on;
+    o.properties.find("locked")->second = b.locked;
+  }
+  robot_ = robot;
+  human_ = human;
+}
+
+const sa::WorldObject* GroundTruthView::find(std::string_view id) const {
+  auto it = std::lower_bound(objects_.begin(), objects_.end(), id,
+                             [](const sa::WorldObject& o, std::string_view key) { return o.id < key; });
+  return it != objects_.end() && it->id == id ? &*it : nullptr;
+}
+
+void GroundTruthView::visit(const std::function<void(const sa::WorldObject&)>& visit) const {
+  for (const auto& o : objects_) visit(o);
+}
+
+std::optional<sa::AgentState> GroundTruthView::agent(sa::Agent agent) const {
+  return agent == sa::Agent::Robot ? robot_ : human_;
+}
+
+}  // namespace selfsim::world

@@ -1,0 +1,37 @@
+// GroundTruthView: the virtual world as a segmentable_actions::WorldView, for action
+// libraries to evaluate their conditions in when no Belief System stands between them and
+// the world (tests, demos of the button task). Each button is one object: id = its id,
+// class "lock" if it locks another button and "button" otherwise, position = the centre
+// of its cap's top now, properties lit (bool: on), locked (bool), color (string) and,
+// for a button with a lock, lock_of (ObjectRef to the lock) — the names
+// actions/buttons/buttons_library.cpp reads. Agents are given by the component each step.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "selfsim/segmentable_actions/world_view.hpp"
+#include "selfsim/world/virtual_world.hpp"
+
+namespace selfsim::world {
+
+class GroundTruthView final : public segmentable_actions::WorldView {
+ public:
+  // One object per button of `state` (ascending id, as WorldState keeps them).
+  explicit GroundTruthView(const WorldState& state);
+
+  // Copies the buttons' state and the agents; allocates nothing once made.
+  void update(const WorldState& state, const std::optional<segmentable_actions::AgentState>& robot,
+              const std::optional<segmentable_actions::AgentState>& human);
+
+  [[nodiscard]] const segmentable_actions::WorldObject* find(std::string_view id) const override;
+  void visit(const std::function<void(const segmentable_actions::WorldObject&)>& visit) const override;
+  [[nodiscard]] std::optional<segmentable_actions::AgentState> agent(segmentable_actions::Agent agent) const override;
+
+ private:
+  std::vector<segmentable_actions::WorldObject> objects_;
+  std::optional<segmentable_actions::AgentState> robot_;
+  std::optional<segmentable_actions::AgentState> human_;
+};
+
+}  // namespace selfsim::world

@@ -1,0 +1,526 @@
+#include "world_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "selfsim/util/nearest.hpp"
+#include "selfsim/world/virtual_world.hpp"
+
+namespace selfsim::world {
+namespace {
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Walks the YAML tree of one file, collecting every problem as a located sentence.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[nodiscard]] SourceLocation at(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.line < 0) return SourceLocation{file_, 0, 0};
+    return SourceLocation{file_, mark.line + 1, mark.column + 1};
+  }
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+  void problem(const YAML::Node& node, const std::string& sentence) { problem(at(node), sentence); }
+  void problem(const SourceLocation& where, const std::string& sentence) {
+    problems_.push_back(where.str() + ": " + sentence);
+  }
+  [[nodiscard]] const std::vector<std::string>& problems() const { return problems_; }
+
+  // Whether `node` is a mapping; reports its unknown keys (with the nearest known one).
+  bool check_map(const YAML::Node& node, const std::string& what, const std::vector<std::string>& known) {
+    if (!node.IsMap()) {
+      problem(node, what + " must be a mapping (key: value)");
+      return false;
+    }
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string sentence = "unknown key '" + key + "' in " + what;
+      if (auto near = nearest_name(key, known)) {
+        sentence += " (did you mean '" + *near + "'?)";
+      } else {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        sentence += "; the keys are " + list;
+      }
+      problem(kv.first, sentence);
+    }
+    return true;
+  }
+
+  // A present key's node (a missing or null key yields an invalid node).
+  static YAML::Node field(const YAML::Node& map, const std::string& key) {
+    YAML::Node value = map[key];
+    if (!value || value.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+    return value;
+  }
+
+  bool missing(const YAML::Node& map, const std::string& key, const std::string& what) {
+    if (field(map, key).IsDefined()) return false;
+    problem(map, what + " has no '" + key + "'");
+    return true;
+  }
+
+  bool number(const YAML::Node& node, const std::string& key, const std::string& what, double& out) {
+    try {
+      if (!node.IsScalar()) throw YAML::Exception(node.Mark(), "not a scalar");
+      const double value = node.as<double>();
+      if (!std::isfinite(value)) {
+        problem(node, "'" + key + "' of " + what + " must be a finite number, not " + node.Scalar());
+        return false;
+      }
+      out = value;
+      return true;
+    } catch (const YAML::Exception&) {
+      problem(node, "'" + key + "' of " + what + " must be a number" + found(node));
+      return false;
+    }
+  }
+
+  // An optional number, checked against a lower bound (`strict`: must exceed it).
+  void number_at_least(const YAML::Node& map, const std::string& key, const std::string& what, double& out,
+                       double lower, bool strict, bool required = false) {
+    YAML::Node node = field(map, key);
+    if (!node.IsDefined()) {
+      if (required) missing(map, key, what);
+      return;
+    }
+    double value = 0.0;
+    if (!number(node, key, what, value)) return;
+    if (strict ? !(value > lower) : !(value >= lower)) {
+      const std::string bound = lower == 0.0 ? (strict ? "positive" : "at least 0")
+                                             : (strict ? "greater than " : "at least ") + format_number(lower);
+      problem(node, "'" + key + "' of " + what + " must be " + bound + ", not " + format_number(value));
+      return;
+    }
+    out = value;
+  }
+
+  bool vec3(const YAML::Node& node, const std::string& key, const std::string& what, Eigen::Vector3d& out) {
+    if (!node.IsSequence() || node.size() != 3) {
+      problem(node, "'" + key + "' of " + what + " must be three numbers [x, y, z]" + found(node));
+      return false;
+    }
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!number(node[i], key, what, v[static_cast<Eigen::Index>(i)])) return false;
+    }
+    out = v;
+    return true;
+  }
+
+  void optional_vec3(const YAML::Node& map, const std::string& key, const std::string& what, Eigen::Vector3d& out,
+                     bool required) {
+    YAML::Node node = field(map, key);
+    if (!node.IsDefined()) {
+      if (required) missing(map, key, what);
+      return;
+    }
+    vec3(node, key, what, out);
+  }
+
+  bool string(const YAML::Node& node, const std::string& key, const std::string& what, std::string& out) {
+    if (!node.IsScalar()) {
+      problem(node, "'" + key + "' of " + what + " must be a string" + found(node));
+      return false;
+    }
+    out = node.Scalar();
+    return true;
+  }
+
+  // An object's name: letters, digits and underscores.
+  bool identifier(const YAML::Node& node, const std::string& key, const std::string& what, std::string& out) {
+    std::string text;
+    if (!string(node, key, what, text)) return false;
+    const bool ok = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!ok) {
+      problem(node, "'" + key + "' of " + what + " must be a name of letters, digits and underscores, not '" + text +
+                        "'");
+      return false;
+    }
+    out = text;
+    return true;
+  }
+
+  void boolean(const YAML::Node& map, const std::string& key, const std::string& what, bool& out) {
+    YAML::Node node = field(map, key);
+    if (!node.IsDefined()) return;
+    try {
+      if (!node.IsScalar()) throw YAML::Exception(node.Mark(), "not a scalar");
+      out = node.as<bool>();
+    } catch (const YAML::Exception&) {
+      problem(node, "'" + key + "' of " + what + " must be true or false" + found(node));
+    }
+  }
+
+  static std::string found(const YAML::Node& node) {
+    if (node.IsScalar()) return ", not '" + node.Scalar() + "'";
+    if (node.IsSequence()) return ", not a list of " + std::to_string(node.size());
+    if (node.IsMap()) return ", not a mapping";
+    return "";
+  }
+
+ private:
+  std::string file_;
+  std::vector<std::string> problems_;
+};
+
+// URDF's convention: fixed axes x, y, z, i.e. R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// How errors name an entry of a list: by its name if it has one, else by its number.
+std::string named(const YAML::Node& node, const std::string& key, const std::string& kind, std::size_t index) {
+  if (node.IsMap()) {
+    if (YAML::Node id = node[key]; id && id.IsScalar() && !id.Scalar().empty()) return kind + " '" + id.Scalar() + "'";
+  }
+  return kind + " " + std::to_string(index + 1);
+}
+
+TableSpec read_table(Reader& r, const YAML::Node& node) {
+  TableSpec t;
+  t.where = r.at(node);
+  const std::string what = "the table";
+  if (!r.check_map(node, what, {"position", "size", "margin"})) return t;
+  r.optional_vec3(node, "position", what, t.center, true);
+  YAML::Node size = Reader::field(node, "size");
+  if (!size.IsDefined()) {
+    r.missing(node, "size", what);
+  } else if (Eigen::Vector3d s; r.vec3(size, "size", what, s)) {
+    if (!(s.minCoeff() > 0.0)) {
+      r.problem(size, "'size' of the table must be positive in x, y and z, not [" + format_number(s.x()) + ", " +
+                          format_number(s.y()) + ", " + format_number(s.z()) + "]");
+    } else {
+      t.size = s;
+    }
+  }
+  r.number_at_least(node, "margin", what, t.margin, 0.0, false);
+  return t;
+}
+
+ButtonSpec read_button(Reader& r, const YAML::Node& node, std::size_t index) {
+  ButtonSpec b;
+  b.where = r.at(node);
+  std::string what = named(node, "id", "button", index);
+  if (!r.check_map(node, what,
+                   {"id", "color", "position", "radius", "height", "cap_height", "travel", "press_depth",
+                    "release_depth", "margin", "on", "locks", "locked_by"})) {
+    return b;
+  }
+  if (YAML::Node id = Reader::field(node, "id"); !id.IsDefined()) {
+    r.missing(node, "id", what);
+  } else {
+    r.identifier(id, "id", what, b.id);
+  }
+  if (YAML::Node color = Reader::field(node, "color"); !color.IsDefined()) {
+    r.missing(node, "color", what);
+  } else {
+    r.string(color, "color", what, b.color);
+  }
+  r.optional_vec3(node, "position", what, b.base, true);
+  r.number_at_least(node, "radius", what, b.radius, 0.0, true);
+  r.number_at_least(node, "height", what, b.height, 0.0, true);
+  r.number_at_least(node, "cap_height", what, b.cap_height, 0.0, true);
+  r.number_at_least(node, "travel", what, b.travel, 0.0, true);
+  r.number_at_least(node, "press_depth", what, b.press_depth, 0.0, true);
+  r.number_at_least(node, "release_depth", what, b.release_depth, 0.0, false);
+  r.number_at_least(node, "margin", what, b.margin, 0.0, false);
+  r.boolean(node, "on", what, b.on);
+  if (YAML::Node locks = Reader::field(node, "locks"); locks.IsDefined()) r.identifier(locks, "locks", what, b.locks);
+  if (YAML::Node by = Reader::field(node, "locked_by"); by.IsDefined()) r.identifier(by, "locked_by", what, b.locked_by);
+
+  if (b.cap_height >= b.height) {
+    r.problem(node, what + ": 'cap_height' (" + format_number(b.cap_height) + ") must be less than 'height' (" +
+                        format_number(b.height) + "), to leave room for the housing under the cap");
+  }
+  if (b.travel >= b.height) {
+    r.problem(node, what + ": 'travel' (" + format_number(b.travel) + ") must be less than 'height' (" +
+                        format_number(b.height) + ")");
+  }
+  if (b.press_depth > b.travel) {
+    r.problem(node, what + ": 'press_depth' (" + format_number(b.press_depth) + ") exceeds 'travel' (" +
+                        format_number(b.travel) + "), so it could never be pressed");
+  }
+  if (b.release_depth >= b.press_depth) {
+    r.problem(node, what + ": 'release_depth' (" + format_number(b.release_depth) +
+                        ") must be less than 'press_depth' (" + format_number(b.press_depth) + ")");
+  }
+  return b;
+}
+
+HumanPartSpec read_part(Reader& r, const YAML::Node& node, std::size_t index) {
+  HumanPartSpec p;
+  p.where = r.at(node);
+  const std::string what = named(node, "name", "human part", index);
+  if (!r.check_map(node, what,
+                   {"name", "shape", "size", "radius", "length", "position", "rpy", "from", "to", "margin"})) {
+    return p;
+  }
+  if (YAML::Node name = Reader::field(node, "name"); !name.IsDefined()) {
+    r.missing(node, "name", what);
+  } else {
+    r.identifier(name, "name", what, p.name);
+  }
+  r.number_at_least(node, "margin", what, p.margin, 0.0, false);
+
+  // Keys that only some shapes take: refused on the others rather than ignored.
+  auto refuse = [&](const std::string& key, const std::string& shape) {
+    if (YAML::Node n = Reader::field(node, key); n.IsDefined()) {
+      r.problem(n, "'" + key + "' does not apply to " + what + ", a " + shape);
+    }
+  };
+  std::string shape;
+  YAML::Node shape_node = Reader::field(node, "shape");
+  if (!shape_node.IsDefined()) {
+    r.missing(node, "shape", what);
+    return p;
+  }
+  if (!r.string(shape_node, "shape", what, shape)) return p;
+  const std::vector<std::string> shapes = {"box", "cylinder", "sphere"};
+  if (std::find(shapes.begin(), shapes.end(), shape) == shapes.end()) {
+    std::string sentence = "unknown shape '" + shape + "' of " + what;
+    if (auto near = nearest_name(shape, shapes)) sentence += " (did you mean '" + *near + "'?)";
+    else sentence += "; the shapes are box, cylinder, sphere";
+    r.problem(shape_node, sentence);
+    return p;
+  }
+
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  const bool has_from = Reader::field(node, "from").IsDefined() || Reader::field(node, "to").IsDefined();
+  if (shape == "cylinder" && has_from) {
+    // A cylinder given by the two ends of its axis.
+    refuse("position", "cylinder given by 'from' and 'to'");
+    refuse("rpy", "cylinder given by 'from' and 'to'");
+    refuse("length", "cylinder given by 'from' and 'to'");
+    Eigen::Vector3d from = Eigen::Vector3d::Zero(), to = Eigen::Vector3d::Zero();
+    r.optional_vec3(node, "from", what, from, true);
+    r.optional_vec3(node, "to", what, to, true);
+    robot::Cylinder cyl;
+    r.number_at_least(node, "radius", what, cyl.radius, 0.0, true, true);
+    const Eigen::Vector3d axis = to - from;
+    cyl.length = axis.norm();
+    if (!(cyl.length > 0.0)) {
+      r.problem(node, what + ": 'from' and 'to' are the same point, so the cylinder has no length");
+      cyl.length = 0.0;
+    } else {
+      p.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+    }
+    p.pose.translation() = (from + to) / 2;
+    p.shape = cyl;
+    return p;
+  }
+  refuse("from", shape);
+  refuse("to", shape);
+  r.optional_vec3(node, "position", what, position, true);
+  r.optional_vec3(node, "rpy", what, rpy, false);
+  p.pose.linear() = rotation_from_rpy(rpy);
+  p.pose.translation() = position;
+  if (shape == "box") {
+    refuse("radius", shape);
+    refuse("length", shape);
+    robot::Box box;
+    YAML::Node size = Reader::field(node, "size");
+    if (!size.IsDefined()) {
+      r.missing(node, "size", what);
+    } else if (Eigen::Vector3d s; r.vec3(size, "size", what, s)) {
+      if (!(s.minCoeff() > 0.0)) r.problem(size, "'size' of " + what + " must be positive in x, y and z");
+      else box.size = s;
+    }
+    p.shape = box;
+  } else if (shape == "cylinder") {
+    refuse("size", shape);
+    robot::Cylinder cyl;
+    r.number_at_least(node, "radius", what, cyl.radius, 0.0, true, true);
+    r.number_at_least(node, "length", what, cyl.length, 0.0, true, true);
+    p.shape = cyl;
+  } else {
+    refuse("size", shape);
+    refuse("length", shape);
+    robot::Sphere sphere;
+    r.number_at_least(node, "radius", what, sphere.radius, 0.0, true, true);
+    p.shape = sphere;
+  }
+  return p;
+}
+
+void read_robot(Reader& r, const YAML::Node& node, WorldFile& world) {
+  world.robot_where = r.at(node);
+  if (!r.check_map(node, "the robot block", {"initial"})) return;
+  YAML::Node initial = Reader::field(node, "initial");
+  if (!initial.IsDefined()) return;
+  if (!initial.IsMap()) {
+    r.problem(initial, "'initial' of the robot block must map joint names to positions (joint: value)");
+    return;
+  }
+  std::set<std::string> seen;
+  for (const auto& kv : initial) {
+    InitialJoint j;
+    j.joint = kv.first.Scalar();
+    j.where = r.at(kv.first);
+    if (!seen.insert(j.joint).second) {
+      r.problem(kv.first, "joint '" + j.joint + "' is given twice in the robot's initial joints");
+      continue;
+    }
+    if (r.number(kv.second, j.joint, "the robot's initial joints", j.value)) world.robot_initial.push_back(j);
+  }
+}
+
+// Names must be unique and must not collide with the guard obstacle names the world
+// makes ("table", "human_PART").
+void check_names(Reader& r, const WorldFile& world) {
+  std::map<std::string, const ButtonSpec*> ids;
+  for (const auto& b : world.buttons) {
+    if (b.id.empty()) continue;
+    if (b.id == "table" || b.id.rfind("human_", 0) == 0) {
+      r.problem(b.where, "button id '" + b.id + "' is reserved (the table is 'table', human parts are 'human_PART')");
+    }
+    auto [it, fresh] = ids.emplace(b.id, &b);
+    if (!fresh) r.problem(b.where, "button id '" + b.id + "' is also used at " + it->second->where.str());
+  }
+  std::map<std::string, const HumanPartSpec*> names;
+  for (const auto& p : world.human) {
+    if (p.name.empty()) continue;
+    auto [it, fresh] = names.emplace(p.name, &p);
+    if (!fresh) r.problem(p.where, "human part '" + p.name + "' is also defined at " + it->second->where.str());
+  }
+}
+
+// Makes `locks` and `locked_by` agree: a lock written on either side is set on both.
+void resolve_locks(Reader& r, WorldFile& world) {
+  std::vector<std::string> ids;
+  for (const auto& b : world.buttons) ids.push_back(b.id);
+  auto find = [&](const std::string& id) -> ButtonSpec* {
+    for (auto& b : world.buttons) {
+      if (b.id == id) return &b;
+    }
+    return nullptr;
+  };
+  auto unknown = [&](const ButtonSpec& b, const std::string& key, const std::string& id) {
+    std::string sentence = "button '" + b.id + "' has " + key + " '" + id + "', which is no button of this world";
+    if (auto near = nearest_name(id, ids)) sentence += " (did you mean '" + *near + "'?)";
+    r.problem(b.where, sentence);
+  };
+  std::map<std::string, std::string> locked_by;  // locked button -> its lock
+  std::map<std::string, std::string> locks;      // lock -> the button it locks
+  for (auto& b : world.buttons) {
+    if (!b.locks.empty()) {
+      if (b.locks == b.id) {
+        r.problem(b.where, "button '" + b.id + "' cannot lock itself");
+      } else if (!find(b.locks)) {
+        unknown(b, "locks", b.locks);
+      } else {
+        locks[b.id] = b.locks;
+        auto [it, fresh] = locked_by.emplace(b.locks, b.id);
+        if (!fresh && it->second != b.id) {
+          r.problem(b.where, "button '" + b.locks + "' is locked by both '" + it->second + "' and '" + b.id + "'");
+        }
+      }
+    }
+    if (!b.locked_by.empty()) {
+      if (b.locked_by == b.id) {
+        r.problem(b.where, "button '" + b.id + "' cannot be locked by itself");
+      } else if (!find(b.locked_by)) {
+        unknown(b, "locked_by", b.locked_by);
+      } else {
+        auto [it, fresh] = locked_by.emplace(b.id, b.locked_by);
+        if (!fresh && it->second != b.locked_by) {
+          r.problem(b.where, "button '" + b.id + "' is locked by both '" + it->second + "' and '" + b.locked_by + "'");
+        }
+        auto [jt, fresh_lock] = locks.emplace(b.locked_by, b.id);
+        if (!fresh_lock && jt->second != b.id) {
+          r.problem(b.where, "button '" + b.locked_by + "' would lock both '" + jt->second + "' and '" + b.id +
+                                 "' (a button locks at most one other)");
+        }
+      }
+    }
+  }
+  if (!r.problems().empty()) return;
+  for (auto& b : world.buttons) {
+    if (auto it = locked_by.find(b.id); it != locked_by.end()) b.locked_by = it->second;
+    if (auto it = locks.find(b.id); it != locks.end()) b.locks = it->second;
+  }
+}
+
+}  // namespace
+
+WorldFile parse_world_file(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw WorldError(SourceLocation{path, e.mark.line + 1, e.mark.column + 1}.str() +
+                     ": the world file is not valid YAML: " + e.msg);
+  }
+  Reader r(path);
+  WorldFile world;
+  world.path = path;
+  world.robot_where = SourceLocation{path, 0, 0};
+  if (!root.IsMap()) {
+    throw WorldError(path + ": a world file is a mapping with table, buttons, human and robot (see "
+                            "configs/worlds/buttons.yaml)");
+  }
+  r.check_map(root, "the world file", {"description", "table", "buttons", "human", "robot"});
+  if (YAML::Node d = Reader::field(root, "description"); d.IsDefined()) {
+    r.string(d, "description", "the world file", world.description);
+  }
+  if (YAML::Node table = Reader::field(root, "table"); table.IsDefined()) {
+    world.table = read_table(r, table);
+  } else {
+    r.problem(SourceLocation{path, 1, 1}, "the world file has no 'table'");
+  }
+  if (YAML::Node buttons = Reader::field(root, "buttons"); buttons.IsDefined()) {
+    if (!buttons.IsSequence()) {
+      r.problem(buttons, "'buttons' must be a list of buttons");
+    } else {
+      for (std::size_t i = 0; i < buttons.size(); ++i) world.buttons.push_back(read_button(r, buttons[i], i));
+    }
+  }
+  if (YAML::Node human = Reader::field(root, "human"); human.IsDefined()) {
+    if (!human.IsSequence()) {
+      r.problem(human, "'human' must be a list of parts");
+    } else {
+      for (std::size_t i = 0; i < human.size(); ++i) world.human.push_back(read_part(r, human[i], i));
+    }
+  }
+  if (YAML::Node robot = Reader::field(root, "robot"); robot.IsDefined()) read_robot(r, robot, world);
+  if (r.problems().empty()) check_names(r, world);
+  if (r.problems().empty()) resolve_locks(r, world);
+  if (!r.problems().empty()) {
+    std::string text_out;
+    for (const auto& p : r.problems()) text_out += (text_out.empty() ? "" : "\n") + p;
+    throw WorldError(text_out);
+  }
+  std::sort(world.buttons.begin(), world.buttons.end(),
+            [](const ButtonSpec& a, const ButtonSpec& b) { return a.id < b.id; });
+  return world;
+}
+
+WorldFile load_world_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw WorldError("cannot open the world file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_world_file(text.str(), path);
+}
+
+}  // namespace selfsim::world
