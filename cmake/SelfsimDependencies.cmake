@@ -13,3 +13,5 @@ find_package(assimp REQUIRED)
 # The collision guard (core/src/guard): Bullet's double-precision build, and only it
 # (DESIGN.md section 3). Its cflags carry -DBT_USE_DOUBLE_PRECISION.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# The UDP motor protocol's CRC-32 (core/src/motor_system/udp_protocol.cpp).
+find_package(ZLIB REQUIRED)

@@ -21,8 +21,13 @@ target_include_directories(selfsim_core PUBLIC
 # 3) is the collision guard's; its imported target carries -DBT_USE_DOUBLE_PRECISION.
 target_link_libraries(selfsim_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
-  PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp PkgConfig::BULLET ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp PkgConfig::BULLET ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_options(selfsim_core PRIVATE -Wall -Wextra -Wpedantic)
+# The heavy third-party headers nearly every source includes, compiled once per build
+# (a large share of the build's time otherwise).
+target_precompile_headers(selfsim_core PRIVATE
+  <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <spdlog/spdlog.h> <yaml-cpp/yaml.h>
+  <map> <memory> <string> <vector>)
 target_compile_definitions(selfsim_core PRIVATE
   SELFSIM_BUILD_PLUGIN_DIR="${SELFSIM_PLUGIN_OUTPUT_DIR}"
   SELFSIM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SELFSIM_PLUGIN_INSTALL_DIR}"
@@ -32,6 +37,7 @@ file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 add_executable(selfsim ${cli_sources})
 target_link_libraries(selfsim PRIVATE selfsim_core CLI11::CLI11 yaml-cpp)
 target_compile_options(selfsim PRIVATE -Wall -Wextra -Wpedantic)
+target_precompile_headers(selfsim PRIVATE <CLI/CLI.hpp> <Eigen/Core> <nlohmann/json.hpp> <string> <vector>)
 set_target_properties(selfsim PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

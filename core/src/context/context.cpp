@@ -10,10 +10,10 @@ namespace selfsim {
 
 namespace {
 
-std::string quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
+std::string in_quotes(std::string_view text) { return "'" + std::string(text) + "'"; }
 
 void check_key(std::string_view key, const std::string& path) {
-  if (key.empty()) throw ContextError("context " + quoted(path) + ": a key may not be empty");
+  if (key.empty()) throw ContextError("context " + in_quotes(path) + ": a key may not be empty");
 }
 
 void append_indent(std::string& out, int indent) { out.append(static_cast<std::size_t>(indent) * 2, ' '); }
@@ -23,7 +23,7 @@ void append_indent(std::string& out, int indent) { out.append(static_cast<std::s
 void detail::validate_context_name(std::string_view name, const std::string& where) {
   if (name.empty()) throw ContextError("cannot open a context with an empty name" + where);
   if (name.find('/') != std::string_view::npos) {
-    throw ContextError("cannot open context " + quoted(name) + where + ": a context name may not contain '/'");
+    throw ContextError("cannot open context " + in_quotes(name) + where + ": a context name may not contain '/'");
   }
 }
 
@@ -41,10 +41,10 @@ Context::~Context() = default;
 
 void Context::require_active(std::string_view verb, std::optional<std::string_view> key) const {
   if (active_) return;
-  std::string message = "context " + quoted(path_) + " has ended";
-  if (!ended_by_.empty()) message += " (its ancestor " + quoted(ended_by_) + " ended while it was still open)";
+  std::string message = "context " + in_quotes(path_) + " has ended";
+  if (!ended_by_.empty()) message += " (its ancestor " + in_quotes(ended_by_) + " ended while it was still open)";
   message += "; cannot " + std::string(verb);
-  if (key) message += " " + quoted(*key);
+  if (key) message += " " + in_quotes(*key);
   throw ContextError(message);
 }
 
@@ -52,7 +52,7 @@ void Context::require_active(std::string_view verb, std::optional<std::string_vi
 
 ContextScope Context::begin_context(std::string_view name, std::initializer_list<Remap> remaps) {
   require_active("open sub-context", name);
-  detail::validate_context_name(name, " under " + quoted(path_));
+  detail::validate_context_name(name, " under " + in_quotes(path_));
   std::shared_ptr<Context> child(new Context(std::string(name), shared_from_this(), {}));
   for (const Remap& remap : remaps) {
     check_key(remap.key, child->path_);
@@ -60,8 +60,8 @@ ContextScope Context::begin_context(std::string_view name, std::initializer_list
     if (remap.mode == Remap::Mode::Copy) {
       const Value* value = lookup(remap.from);
       if (value == nullptr) {
-        throw ContextError("cannot open " + quoted(child->path_) + ": it maps " + quoted(remap.key) + " to " +
-                           quoted(remap.from) + ", which is not set in " + quoted(path_) + " or its parents");
+        throw ContextError("cannot open " + in_quotes(child->path_) + ": it maps " + in_quotes(remap.key) + " to " +
+                           in_quotes(remap.from) + ", which is not set in " + in_quotes(path_) + " or its parents");
       }
       child->entries_.insert_or_assign(remap.key, Entry{*value});
     } else {
@@ -124,7 +124,7 @@ void Context::set_from_parent(std::string_view key, std::string_view parent_key)
   require_active("set", key);
   check_key(key, path_);
   if (!parent_) {
-    throw ContextError("context " + quoted(path_) + " is a root: it has no parent to take " + quoted(parent_key) +
+    throw ContextError("context " + in_quotes(path_) + " is a root: it has no parent to take " + in_quotes(parent_key) +
                        " from");
   }
   const Value* value = parent_->lookup_checked(parent_key, std::nullopt);
@@ -137,8 +137,8 @@ void Context::alias(std::string_view key, std::string_view parent_key) {
   check_key(key, path_);
   check_key(parent_key, path_);
   if (!parent_) {
-    throw ContextError("context " + quoted(path_) + " is a root: " + quoted(key) + " cannot alias a parent's " +
-                       quoted(parent_key));
+    throw ContextError("context " + in_quotes(path_) + " is a root: " + in_quotes(key) + " cannot alias a parent's " +
+                       in_quotes(parent_key));
   }
   entries_.insert_or_assign(std::string(key), Entry{Alias{std::string(parent_key)}});
 }
@@ -167,8 +167,8 @@ Context::Resolution Context::resolve(const Context* start, std::string_view key,
     // An alias: look for its target from the parent on (always upwards, so no cycles).
     wanted = std::get<Alias>(it->second).from;
     if (record_aliases) {
-      result.aliases += (result.aliases.empty() ? quoted(it->first) : std::string()) + " -> " + quoted(wanted) +
-                        " (alias in " + quoted(ctx->path_) + ")";
+      result.aliases += (result.aliases.empty() ? in_quotes(it->first) : std::string()) + " -> " + in_quotes(wanted) +
+                        " (alias in " + in_quotes(ctx->path_) + ")";
     }
   }
   return result;
@@ -182,13 +182,13 @@ const Value* Context::lookup(std::string_view key) const {
 const Value* Context::lookup_checked(std::string_view key, std::optional<ValueType> expected) const {
   if (const Value* value = lookup(key)) return value;
   const Resolution resolution = resolve(this, key, true);
-  std::string message = "context " + quoted(path_) + ": key " + quoted(key) + " is missing";
+  std::string message = "context " + in_quotes(path_) + ": key " + in_quotes(key) + " is missing";
   if (expected) message += " (expected " + std::string(to_string(*expected)) + ", found nothing)";
   if (!resolution.aliases.empty()) message += "; followed " + resolution.aliases + " to no value";
-  message += "; searched " + quoted(path_);
-  for (const Context* ctx = parent_.get(); ctx != nullptr; ctx = ctx->parent_.get()) message += ", " + quoted(ctx->path_);
+  message += "; searched " + in_quotes(path_);
+  for (const Context* ctx = parent_.get(); ctx != nullptr; ctx = ctx->parent_.get()) message += ", " + in_quotes(ctx->path_);
   const std::vector<std::string> keys = visible_keys();
-  if (auto near = nearest_name(key, keys)) message += "; did you mean " + quoted(*near) + "?";
+  if (auto near = nearest_name(key, keys)) message += "; did you mean " + in_quotes(*near) + "?";
   if (keys.empty()) {
     message += "; no keys are set";
   } else {
@@ -202,10 +202,10 @@ const Value* Context::lookup_checked(std::string_view key, std::optional<ValueTy
 
 void Context::throw_wrong_type(std::string_view key, ValueType expected, const Value& actual) const {
   const Resolution resolution = resolve(this, key, true);
-  std::string message = "context " + quoted(path_) + ": key " + quoted(key) + " has type " +
+  std::string message = "context " + in_quotes(path_) + ": key " + in_quotes(key) + " has type " +
                         to_string(type_of(actual)) + ", expected " + to_string(expected) + " (value " +
                         to_string(actual);
-  if (resolution.owner != nullptr) message += ", set in " + quoted(resolution.owner->path_);
+  if (resolution.owner != nullptr) message += ", set in " + in_quotes(resolution.owner->path_);
   if (!resolution.aliases.empty()) message += ", via " + resolution.aliases;
   message += ")";
   throw ContextError(message);

@@ -5,6 +5,8 @@
 
 namespace selfsim::motor_system {
 
+MotorError::~MotorError() = default;
+
 const char* to_string(PlayState state) noexcept {
   switch (state) {
     case PlayState::Queued: return "queued";

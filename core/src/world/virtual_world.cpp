@@ -3,6 +3,7 @@
 namespace selfsim::world {
 
 VirtualWorld::~VirtualWorld() = default;
+WorldError::~WorldError() = default;
 
 const ButtonState* WorldState::button(std::string_view id) const {
   for (const auto& b : buttons) {

@@ -9,6 +9,7 @@ namespace selfsim::motor_system {
 class MotorError : public Error {
  public:
   using Error::Error;
+  ~MotorError() override;  // defined in the core: see selfsim::Error
 };
 
 }  // namespace selfsim::motor_system

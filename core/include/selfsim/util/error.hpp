@@ -17,16 +17,21 @@ struct SourceLocation {
   [[nodiscard]] std::string str() const;
 };
 
-// Base of every error selfsim throws on purpose.
+// Base of every error selfsim throws on purpose. Its destructor is defined in the core
+// (as every subclass's should be), so its vtable and type information live in
+// libselfsim_core and not in the plugin that threw it: an exception caught after that
+// plugin was unloaded stays valid.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  ~Error() override;
 };
 
 // Bad input with a known location; what() starts with the location.
 class InputError : public Error {
  public:
   InputError(SourceLocation where, const std::string& message);
+  ~InputError() override;
   [[nodiscard]] const SourceLocation& where() const noexcept { return where_; }
   [[nodiscard]] const std::string& message() const noexcept { return message_; }
 

@@ -26,6 +26,7 @@ namespace selfsim::world {
 class WorldError : public Error {
  public:
   using Error::Error;
+  ~WorldError() override;  // defined in the core: see selfsim::Error
 };
 
 // One button as the world reports it. A press (the cap pushed down past `press_depth`)

@@ -1,0 +1,430 @@
+#include "udp_motor_driver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "selfsim/log.hpp"
+#include "selfsim/robot/model_cache.hpp"
+
+namespace selfsim::actuators {
+
+namespace udp = motor_system::udp;
+
+namespace {
+
+// "1 s", "0.25 s".
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", s);
+  return text;
+}
+
+constexpr std::size_t kSentRing = 1024;
+
+}  // namespace
+
+std::vector<ParamSpec> UdpMotorDriver::params() {
+  return {
+      ParamSpec::String("host", "127.0.0.1", "IPv4 address of the motor controller (`selfsim motor-server`)"),
+      ParamSpec::Int("port", 9750, "Its UDP port").range(1, 65535),
+      ParamSpec::String("commands", "motor.commands", "Bus channel of the guard's GuardedCommand"),
+      ParamSpec::String("state", "robot.joint_state", "Bus channel to publish the measured JointState on"),
+      ParamSpec::Int("upsample", 4, "Command packets per tick, along the segment the guard checked").range(1, 100),
+      ParamSpec::Double("connect_timeout_s", 1.0, "How long start() waits for the controller's first reply")
+          .range(0.01, 60.0),
+      ParamSpec::Double("state_timeout_s", 0.5, "No state for this long: motor_link_lost and an error")
+          .range(0.01, 60.0),
+      ParamSpec::Double("heartbeat_hz", 20.0, "Heartbeats per second while no command is being sent")
+          .range(0.5, 1000.0),
+      ParamSpec::Double("stats_every_s", 1.0, "Seconds of run time between udp_motor_stats events (0: none)")
+          .at_least(0.0),
+  };
+}
+
+UdpMotorDriver::UdpMotorDriver(const ComponentArgs& args)
+    : name_(args.name),
+      robot_(args.robot),
+      host_(args.params.get_string("host")),
+      port_(static_cast<std::uint16_t>(args.params.get_int("port"))),
+      commands_channel_(args.params.get_string("commands")),
+      state_channel_(args.params.get_string("state")),
+      upsample_(static_cast<int>(args.params.get_int("upsample"))),
+      connect_timeout_s_(args.params.get_double("connect_timeout_s")),
+      state_timeout_s_(args.params.get_double("state_timeout_s")),
+      heartbeat_hz_(args.params.get_double("heartbeat_hz")),
+      stats_every_s_(args.params.get_double("stats_every_s")),
+      epoch_(std::chrono::steady_clock::now()) {
+  in_addr probe{};
+  if (::inet_pton(AF_INET, host_.c_str(), &probe) != 1) {
+    throw Error(where() + ": 'host' must be an IPv4 address such as 127.0.0.1, not '" + host_ + "'");
+  }
+  if (state_timeout_s_ <= 2.0 / heartbeat_hz_) {
+    throw Error(where() + ": state_timeout_s (" + seconds_text(state_timeout_s_) +
+                ") must be longer than two heartbeat periods (heartbeat_hz " + std::to_string(heartbeat_hz_) +
+                "), or an idle link would count as lost");
+  }
+  for (auto e : udp::all_packet_errors()) counters_.malformed[udp::to_string(e)] = 0;
+  sent_ring_.resize(kSentRing);
+  receive_buffer_.resize(65536);
+}
+
+UdpMotorDriver::~UdpMotorDriver() { stop(); }
+
+std::string UdpMotorDriver::where() const { return "actuator.udp_motor '" + name_ + "'"; }
+
+double UdpMotorDriver::now() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
+}
+
+void UdpMotorDriver::configure(Setup& setup) {
+  model_ = setup.services().get<robot::RobotModelCache>()->load(robot_, name_);
+  if (model_->dof() == 0) throw Error(where() + ": robot model '" + model_->name() + "' has no joints to drive");
+  commands_ = setup.consume<guard::GuardedCommand>(commands_channel_);
+  state_out_ = setup.produce<robot::JointState>(state_channel_);
+}
+
+void UdpMotorDriver::start() {
+  if (!model_) throw Error(where() + ": start() before configure()");
+  const std::string server = host_ + ":" + std::to_string(port_);
+  UdpSocket socket(where(), host_, port_);
+  const double deadline = now() + connect_timeout_s_;
+  const double resend_s = std::min(0.1, connect_timeout_s_ / 4.0);
+  std::optional<udp::Packet> reply;
+  std::string last_problem;
+  {
+    std::lock_guard lock(mutex_);
+    socket_ = std::move(socket);
+    double next_hello = now();
+    while (!reply && now() < deadline) {
+      if (now() >= next_hello) {
+        send_simple(udp::PacketKind::Hello, now());
+        next_hello = now() + resend_s;
+      }
+      if (!socket_.wait_readable(std::min(next_hello, deadline) - now())) continue;
+      std::size_t size = 0;
+      for (;;) {
+        const auto got = socket_.receive(receive_buffer_, size);
+        if (got == UdpSocket::Received::Nothing) break;
+        if (got == UdpSocket::Received::Refused) {
+          counters_.refused_by_host++;
+          last_problem = "nothing listens on that port";
+          continue;
+        }
+        const udp::DecodeResult decoded = udp::decode(std::span<const std::uint8_t>(receive_buffer_.data(), size));
+        if (!decoded.ok()) {
+          counters_.malformed[udp::to_string(decoded.error)]++;
+          last_problem = "its replies are not valid: " + decoded.detail;
+          continue;
+        }
+        if (decoded.packet.kind != udp::PacketKind::State) {
+          counters_.unexpected_kind++;
+          continue;
+        }
+        if (decoded.packet.positions.size() != model_->dof()) {
+          throw Error(where() + ": the motor server at " + server + " drives " +
+                      std::to_string(decoded.packet.positions.size()) + " joints, but robot model '" +
+                      model_->name() + "' has " + std::to_string(model_->dof()));
+        }
+        reply = decoded.packet;
+        accept_state(decoded, now());
+        break;
+      }
+    }
+    if (!reply) {
+      socket_ = UdpSocket();
+      std::string message = where() + ": no reply from a motor server at " + server + " within " +
+                            seconds_text(connect_timeout_s_) + " (is `selfsim motor-server` running?)";
+      if (!last_problem.empty()) message += "; " + last_problem;
+      throw Error(message);
+    }
+    Eigen::VectorXd measured = Eigen::Map<const Eigen::VectorXd>(reply->positions.data(),
+                                                                 static_cast<Eigen::Index>(reply->positions.size()));
+    motor_system::UpsamplerOptions options;
+    options.upsample = upsample_;
+    upsampler_.emplace(measured, options);
+    // Continue the controller's numbering: a restarted driver's commands must not look stale.
+    next_command_sequence_ = reply->status.applied_sequence + 1;
+  }
+
+  robot::JointState measured;
+  measured.time = 0.0;
+  measured.positions = Eigen::Map<const Eigen::VectorXd>(reply->positions.data(),
+                                                         static_cast<Eigen::Index>(reply->positions.size()));
+  measured.velocities = Eigen::Map<const Eigen::VectorXd>(reply->velocities.data(),
+                                                          static_cast<Eigen::Index>(reply->velocities.size()));
+  measured.command_sequence = reply->status.applied_guard_sequence;
+  state_out_.publish(std::move(measured));
+  {
+    std::lock_guard lock(mutex_);
+    published_state_version_ = state_version_;
+  }
+  log().info("{}: connected to the motor server at {} ({} joints){}", where(), server, model_->dof(),
+             reply->status.holding() ? ", which is holding" : "");
+
+  running_.store(true);
+  thread_ = std::thread([this] { link_loop(); });
+}
+
+void UdpMotorDriver::stop() {
+  running_.store(false);
+  if (thread_.joinable()) {
+    thread_.join();
+    std::lock_guard lock(mutex_);
+    log().info("{}: stopped; {}", where(), stats_json().dump());
+  }
+  std::lock_guard lock(mutex_);
+  socket_ = UdpSocket();
+}
+
+void UdpMotorDriver::hold_last_safe_pose() {
+  std::lock_guard lock(mutex_);
+  holding_ = true;
+  if (upsampler_) upsampler_->hold();
+}
+
+void UdpMotorDriver::send_simple(udp::PacketKind kind, double at) {
+  udp::Packet packet;
+  packet.kind = kind;
+  packet.sequence = next_heartbeat_sequence_++;
+  packet.sender_time = at;
+  packet.joints = static_cast<std::uint32_t>(model_->dof());
+  udp::encode(packet, send_buffer_);
+  if (!socket_.send(send_buffer_)) {
+    counters_.send_failures++;
+    return;
+  }
+  if (kind == udp::PacketKind::Hello) counters_.hellos_sent++;
+  else counters_.heartbeats_sent++;
+}
+
+void UdpMotorDriver::send_command(const motor_system::UpsampledPoint& point, double at) {
+  udp::Packet packet;
+  packet.kind = udp::PacketKind::Command;
+  packet.sequence = next_command_sequence_++;
+  packet.sender_time = point.time;
+  packet.positions.assign(point.positions.data(), point.positions.data() + point.positions.size());
+  packet.guard_sequence = point.guard_sequence;
+  packet.flags = point.hold ? udp::kCommandHold : 0u;
+  udp::encode(packet, send_buffer_);
+  if (!socket_.send(send_buffer_)) {
+    counters_.send_failures++;
+    return;
+  }
+  counters_.commands_sent++;
+  last_sent_guard_sequence_ = point.guard_sequence;
+  sent_ring_[packet.sequence % kSentRing] = {packet.sequence, at};
+}
+
+bool UdpMotorDriver::accept_state(const udp::DecodeResult& decoded, double at) {
+  const udp::Packet& p = decoded.packet;
+  if (p.kind != udp::PacketKind::State) {
+    counters_.unexpected_kind++;
+    return false;
+  }
+  if (p.positions.size() != model_->dof()) {
+    counters_.wrong_joint_states++;
+    return false;
+  }
+  if (latest_state_ && p.sequence <= latest_state_->packet.sequence) {
+    // Reordered or duplicated, unless the link was silent: a restarted controller numbers
+    // its states from 1 again, so after a loss the next valid state is taken whatever its number.
+    if (at - last_state_at_ <= state_timeout_s_) {
+      counters_.stale_states++;
+      return false;
+    }
+    log().warn("{}: the motor server numbers its states from {} again (restarted?); following it", where(),
+               p.sequence);
+  }
+  counters_.states_received++;
+  const SentCommand& sent = sent_ring_[p.status.applied_sequence % kSentRing];
+  if (sent.sequence == p.status.applied_sequence && sent.sequence != 0) {
+    const double rtt = at - sent.at;
+    counters_.rtt_count++;
+    counters_.rtt_sum_s += rtt;
+    counters_.rtt_max_s = std::max(counters_.rtt_max_s, rtt);
+    sent_ring_[p.status.applied_sequence % kSentRing] = {};
+  }
+  latest_state_ = LinkState{p, at};
+  state_version_++;
+  last_state_at_ = at;
+  return true;
+}
+
+void UdpMotorDriver::receive_all(double at) {
+  std::size_t size = 0;
+  for (;;) {
+    const auto got = socket_.receive(receive_buffer_, size);
+    if (got == UdpSocket::Received::Nothing) return;
+    if (got == UdpSocket::Received::Refused) {
+      counters_.refused_by_host++;
+      continue;
+    }
+    const udp::DecodeResult decoded = udp::decode(std::span<const std::uint8_t>(receive_buffer_.data(), size));
+    if (!decoded.ok()) {
+      counters_.malformed[udp::to_string(decoded.error)]++;
+      continue;
+    }
+    accept_state(decoded, at);
+  }
+}
+
+void UdpMotorDriver::link_loop() {
+  // A heartbeat goes out whenever nothing else has for 1 / heartbeat_hz: while idle, and
+  // while a segment waits for its lead (a long one at a low tick rate).
+  double next_heartbeat = now();
+  double next_hold_send = now();
+  std::vector<motor_system::UpsampledPoint> due;
+  while (running_.load()) {
+    double wake = std::min(now() + 0.05, next_heartbeat);
+    {
+      std::lock_guard lock(mutex_);
+      const double sample_period = tick_dt_ > 0.0 ? tick_dt_ / upsample_ : 0.0;
+      if (!upsampler_->idle()) {
+        wake = std::min(wake, upsampler_->next_due());
+      } else if (holding_ && sample_period > 0.0) {
+        wake = std::min(wake, next_hold_send);
+      }
+    }
+    const double wait = wake - now();
+    if (wait > 0.0) (void)socket_.wait_readable(wait);
+
+    std::lock_guard lock(mutex_);
+    const double t = now();
+    receive_all(t);
+    const double sample_period = tick_dt_ > 0.0 ? tick_dt_ / upsample_ : 0.0;
+    due.clear();
+    while (auto point = upsampler_->next(t)) due.push_back(std::move(*point));
+    for (const auto& point : due) {
+      if (sample_period > 0.0 && t - point.time > sample_period) counters_.late_sends++;
+      send_command(point, t);
+    }
+    if (due.empty() && holding_ && upsampler_->idle() && sample_period > 0.0 && t >= next_hold_send) {
+      motor_system::UpsampledPoint last;
+      last.positions = upsampler_->last_point();
+      last.time = t;
+      last.hold = true;
+      last.guard_sequence = last_sent_guard_sequence_;
+      send_command(last, t);
+      due.push_back(std::move(last));
+    }
+    if (!due.empty()) {
+      next_heartbeat = t + 1.0 / heartbeat_hz_;
+      next_hold_send = t + sample_period;
+    } else if (t >= next_heartbeat) {
+      send_simple(udp::PacketKind::Heartbeat, t);
+      next_heartbeat = t + 1.0 / heartbeat_hz_;
+    }
+  }
+}
+
+nlohmann::json UdpMotorDriver::stats_json() const {
+  nlohmann::json j = {{"commands_sent", counters_.commands_sent},
+                      {"heartbeats_sent", counters_.heartbeats_sent},
+                      {"hellos_sent", counters_.hellos_sent},
+                      {"send_failures", counters_.send_failures},
+                      {"refused_by_host", counters_.refused_by_host},
+                      {"states_received", counters_.states_received},
+                      {"stale_states", counters_.stale_states},
+                      {"wrong_joint_states", counters_.wrong_joint_states},
+                      {"unexpected_kind", counters_.unexpected_kind},
+                      {"malformed", counters_.malformed},
+                      {"late_sends", counters_.late_sends},
+                      {"refused_commands", refused_commands_},
+                      {"rtt_count", counters_.rtt_count},
+                      {"rtt_mean_us", counters_.rtt_count ? 1e6 * counters_.rtt_sum_s / counters_.rtt_count : 0.0},
+                      {"rtt_max_us", 1e6 * counters_.rtt_max_s}};
+  if (upsampler_) {
+    const auto& u = upsampler_->counters();
+    j["segments_queued"] = u.queued;
+    j["segments_played"] = u.played;
+    j["late_commands"] = u.late;
+    j["skipped_samples"] = u.skipped_samples;
+  }
+  if (latest_state_) {
+    const udp::ControllerStatus& s = latest_state_->packet.status;
+    j["server"] = {{"holding", s.holding()},       {"applied", s.applied}, {"stale", s.stale},
+                   {"duplicates", s.duplicates},   {"gaps", s.gaps},       {"malformed", s.malformed},
+                   {"applied_sequence", s.applied_sequence}};
+  }
+  return j;
+}
+
+void UdpMotorDriver::tick(TickContext& tick) {
+  const double t_now = now();
+  std::optional<robot::JointState> state;
+  std::optional<std::pair<std::uint64_t, motor_system::PushResult>> refused;
+  double silent_s = 0.0;
+  nlohmann::json stats;
+  {
+    std::lock_guard lock(mutex_);
+    if (!upsampler_) throw Error(where() + ": tick() before a successful start()");
+    tick_dt_ = tick.dt();
+    if (commands_.has_value() && commands_.version() != command_version_) {
+      command_version_ = commands_.version();
+      const guard::GuardedCommand& command = *commands_.latest();
+      const motor_system::PushResult result = upsampler_->push(command, t_now, tick.dt());
+      if (result == motor_system::PushResult::Queued || result == motor_system::PushResult::Repeated) {
+        refusing_ = false;
+      } else {
+        refused_commands_++;
+        if (!refusing_) refused.emplace(command.sequence(), result);
+        refusing_ = true;
+      }
+    }
+    if (latest_state_ && state_version_ != published_state_version_) {
+      published_state_version_ = state_version_;
+      const udp::Packet& p = latest_state_->packet;
+      robot::JointState js;
+      js.time = tick.t() - (t_now - latest_state_->received_at);
+      js.positions = Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
+      js.velocities =
+          Eigen::Map<const Eigen::VectorXd>(p.velocities.data(), static_cast<Eigen::Index>(p.velocities.size()));
+      js.command_sequence = p.status.applied_guard_sequence;
+      state = std::move(js);
+    }
+    silent_s = t_now - last_state_at_;
+    if (stats_every_s_ > 0.0 && tick.t() >= next_stats_t_) {
+      stats = stats_json();
+      next_stats_t_ = tick.t() + stats_every_s_;
+    }
+  }
+  if (state) state_out_.publish(std::move(*state));
+  if (refused) {
+    const char* reason = motor_system::to_string(refused->second);
+    log().error("{}: refused guarded command {} ({}): {}; holding where the robot is", where(), refused->first,
+                reason,
+                refused->second == motor_system::PushResult::Discontinuous
+                    ? "it starts from a pose the robot is not at, a jump no guard checked"
+                    : "it cannot be played");
+    tick.emit("udp_motor_refused_command", {{"sequence", refused->first}, {"reason", reason}});
+  }
+  if (!link_lost_ && silent_s > state_timeout_s_) {
+    link_lost_ = true;
+    lost_since_ = t_now - silent_s;
+    log().error("{}: no state from the motor server at {}:{} for {}; the controller holds on its own", where(),
+                host_, port_, seconds_text(silent_s));
+    tick.emit("motor_link_lost", {{"host", host_}, {"port", port_}, {"silent_s", silent_s}});
+  } else if (link_lost_ && silent_s <= state_timeout_s_) {
+    link_lost_ = false;
+    const double lost_for = t_now - silent_s - lost_since_;
+    log().info("{}: the motor server at {}:{} answers again", where(), host_, port_);
+    tick.emit("motor_link_restored", {{"host", host_}, {"port", port_}, {"lost_for_s", lost_for}});
+  }
+  if (!stats.is_null()) tick.emit("udp_motor_stats", std::move(stats));
+
+  // Packets are spaced on the steady clock; a run whose time races ahead of it (the
+  // simulated clock) hands over commands faster than they can be played.
+  if (!first_tick_) first_tick_.emplace(tick.t(), t_now);
+  const double run_elapsed = tick.t() - first_tick_->first;
+  const double wall_elapsed = t_now - first_tick_->second;
+  if (!warned_clock_ && run_elapsed >= 0.5 && run_elapsed > 2.0 * wall_elapsed) {
+    warned_clock_ = true;
+    log().error("{}: the run's clock advanced {} in {} of real time; this driver plays commands in real time "
+                "(use `clock: real`), so they pile up and are refused once {} wait",
+                where(), seconds_text(run_elapsed), seconds_text(wall_elapsed), motor_system::UpsamplerOptions{}.max_queued);
+    tick.emit("udp_motor_not_real_time", {{"run_s", run_elapsed}, {"wall_s", wall_elapsed}});
+  }
+}
+
+}  // namespace selfsim::actuators

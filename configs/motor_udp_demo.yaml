@@ -1,0 +1,39 @@
+# configs/motor_demo.yaml with the real-hardware driver: the guarded commands go over UDP
+# to a motor controller, upsampled 4x on the driver's own thread; the controller's joint
+# state comes back. Start the reference controller first, in another terminal:
+#   selfsim motor-server --robot configs/robots/leo/leo.urdf --start-pose configs/robots/leo/posegraph.yaml --port 9750
+#   selfsim run configs/motor_udp_demo.yaml
+# The virtual world follows the measured joint state, so the buttons still respond.
+description: Leo's repertoire and the blue button, driving a separate motor-server process over UDP
+seed: 1
+
+plugins:
+  load: [virtual_world, motor, collision_guard, udp_motor, actions_buttons]
+
+robot:
+  model: robots/leo/leo.urdf
+
+scheduler:
+  rate_hz: 100
+  clock: real
+  duration_s: 75
+
+components:
+  - name: world
+    type: world.virtual
+    params: {file: worlds/buttons.yaml, world_view: true, follow: robot.joint_state}
+  - name: buttons
+    type: actions.buttons
+    params: {goal: button_on, goal_parameters: {target: "@blue"}}
+  - name: motor
+    type: motor.pose_graph
+    params:
+      graph: robots/leo/posegraph.yaml
+      play: [wave, point, reach, nod, shrug, wiggle_right_arm, wiggle_left_arm, wiggle_torso, wiggle_head,
+             wiggle_brows, wiggle_eyes, wiggle_mouth, wiggle_ears]
+  - name: guard
+    type: guard.collision
+    params: {world: world}
+  - name: motors
+    type: actuator.udp_motor
+    params: {host: 127.0.0.1, port: 9750, upsample: 4}

@@ -1,0 +1,87 @@
+// configs/motor_udp_demo.yaml against a separate `selfsim motor-server` process: the same
+// motor path as configs/motor_demo.yaml with actuator.udp_motor in place of
+// actuator.virtual_robot, on the real clock. The guard starts from the pose the server
+// measured, every movement plays through the guard, the server applies the commands in
+// order, and the virtual world, following the measured joints, sees red pushed off and
+// blue turn on.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "selfsim/runtime/runtime.hpp"
+#include "server_process.hpp"
+
+using namespace selfsim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = SELFSIM_SOURCE_DIR;
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<Event> of_type(const std::vector<Event>& events, const std::string& type) {
+  std::vector<Event> out;
+  for (const auto& e : events) {
+    if (e.type == type) out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
+  const fs::path dir = fs::temp_directory_path() / ("selfsim_motor_udp_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path stats = dir / "stats.json";
+  test_support::ServerProcess server({"--robot", kSource + "/configs/robots/leo/leo.urdf", "--start-pose",
+                                      kSource + "/configs/robots/leo/posegraph.yaml", "--stats-json", stats.string()});
+  ASSERT_NE(server.port(), 0) << server.first_line();
+
+  // The demo with the server's port, one movement of the repertoire, and time for the
+  // Action System's two pushes.
+  std::string config = read(kSource + "/configs/motor_udp_demo.yaml");
+  config = std::regex_replace(config, std::regex("port: 9750"), "port: " + std::to_string(server.port()));
+  config = std::regex_replace(config, std::regex("play: \\[[^\\]]*\\]"), "play: [nod]");
+  config = std::regex_replace(config, std::regex("duration_s: 75"), "duration_s: 14");
+  config = std::regex_replace(config, std::regex("(robots|worlds)/"), kSource + "/configs/$1/");
+  std::ofstream(dir / "config.yaml") << config;
+
+  EventLog log;
+  log.keep_in_memory();
+  {
+    Runtime runtime(load_config((dir / "config.yaml").string()), log);
+    runtime.run();
+  }
+  const auto events = log.events();
+  EXPECT_EQ(server.terminate(), 0);
+
+  ASSERT_EQ(of_type(events, "guard_started").size(), 1u);
+  EXPECT_EQ(of_type(events, "guard_started")[0].payload["from"], "joint_state");
+  EXPECT_THAT(of_type(events, "guard_rejected"), ::testing::IsEmpty());
+  EXPECT_THAT(of_type(events, "movement_failed"), ::testing::IsEmpty());
+  EXPECT_THAT(of_type(events, "udp_motor_refused_command"), ::testing::IsEmpty());
+  std::vector<std::string> finished;
+  for (const auto& e : of_type(events, "movement_finished")) finished.push_back(e.payload["movement"]);
+  EXPECT_THAT(finished, ::testing::ElementsAre("nod", "push", "push"));
+  std::vector<std::string> toggles;
+  for (const auto& e : of_type(events, "button_toggled")) {
+    toggles.push_back(e.payload["button"].get<std::string>() + (e.payload["on"].get<bool>() ? ":on" : ":off"));
+  }
+  EXPECT_THAT(toggles, ::testing::ElementsAre("red:off", "blue:on"));
+
+  const nlohmann::json counters = nlohmann::json::parse(read(stats));
+  EXPECT_GT(counters["applied"].get<int>(), 1000) << counters.dump();
+  EXPECT_EQ(counters["stale"], 0) << counters.dump();
+  fs::remove_all(dir);
+}
