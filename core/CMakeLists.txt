@@ -22,7 +22,9 @@ target_include_directories(selfsim_core PUBLIC
 target_link_libraries(selfsim_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp urdfdom::urdfdom_model assimp::assimp PkgConfig::BULLET ZLIB::ZLIB ${CMAKE_DL_LIBS})
-target_compile_options(selfsim_core PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(selfsim_core PRIVATE -Wall -Wextra -Wpedantic
+  # GCC 12 warns falsely about "literal" + std::string (GCC bug 105651).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-stringop-overflow -Wno-restrict>)
 # The heavy third-party headers nearly every source includes, compiled once per build
 # (a large share of the build's time otherwise).
 target_precompile_headers(selfsim_core PRIVATE

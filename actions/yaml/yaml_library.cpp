@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "selfsim/plugin/plugin.hpp"
@@ -22,22 +23,60 @@ using selfsim::Context;
 using selfsim::ObjectRef;
 using selfsim::Value;
 
+// Where each node of a library read from a file was written: its path in the library
+// (".segments.push_button.preconditions[0]", the form error messages use after the file
+// name) -> line and column. Set while a file's library is parsed (SourceMarks below).
+struct SourceMarks {
+  std::string file;
+  std::map<std::string, std::pair<int, int>> at;
+};
+thread_local const SourceMarks* current_marks = nullptr;
+
+// "FILE:LINE:COLUMN: what (at PATH)" for a library read from a file, naming the nearest
+// node that has a mark; "WHERE: what" otherwise (an inline library: its path).
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
+  if (current_marks != nullptr && where.rfind(current_marks->file, 0) == 0) {
+    const std::string path = where.substr(current_marks->file.size());
+    for (std::string p = path;; ) {
+      if (auto it = current_marks->at.find(p); it != current_marks->at.end()) {
+        throw sa::SegmentableActionsError(current_marks->file + ":" + std::to_string(it->second.first) + ":" +
+                                          std::to_string(it->second.second) + ": " + what +
+                                          (path.empty() ? "" : " (at " + path.substr(1) + ")"));
+      }
+      if (p.empty()) break;
+      const auto cut = p.find_last_of(".[");
+      p = cut == std::string::npos ? std::string() : p.substr(0, cut);
+    }
+  }
   throw sa::SegmentableActionsError(where + ": " + what);
 }
 
+// Installs the marks of a file's library for the errors raised while it is parsed.
+class MarksScope {
+ public:
+  explicit MarksScope(const SourceMarks& marks) { current_marks = &marks; }
+  ~MarksScope() { current_marks = nullptr; }
+  MarksScope(const MarksScope&) = delete;
+  MarksScope& operator=(const MarksScope&) = delete;
+};
+
 // --- YAML to JSON (the config hands inline libraries over as JSON already) ---------------
 
-json to_json(const YAML::Node& node) {
+json to_json(const YAML::Node& node, SourceMarks* marks = nullptr, const std::string& path = {}) {
+  if (marks != nullptr && !node.Mark().is_null()) marks->at.emplace(path, std::pair{node.Mark().line + 1, node.Mark().column + 1});
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       json out = json::object();
-      for (const auto& kv : node) out[kv.first.as<std::string>()] = to_json(kv.second);
+      for (const auto& kv : node) {
+        const std::string key = kv.first.as<std::string>();
+        out[key] = to_json(kv.second, marks, path + "." + key);
+      }
       return out;
     }
     case YAML::NodeType::Sequence: {
       json out = json::array();
-      for (const auto& item : node) out.push_back(to_json(item));
+      std::size_t i = 0;
+      for (const auto& item : node) out.push_back(to_json(item, marks, path + "[" + std::to_string(i++) + "]"));
       return out;
     }
     case YAML::NodeType::Scalar: {
@@ -64,7 +103,7 @@ void check_keys(const json& node, const std::string& where, std::initializer_lis
       ok = ok || key == k;
       list += (list.empty() ? "" : ", ") + std::string(k);
     }
-    if (!ok) fail(where, "unknown key '" + key + "' (known: " + list + ")");
+    if (!ok) fail(where + "." + key, "unknown key '" + key + "' (known: " + list + ")");
   }
 }
 
@@ -292,10 +331,16 @@ sa::ActionLibrary load(const selfsim::ComponentArgs& args) {
   YAML::Node doc;
   try {
     doc = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw sa::SegmentableActionsError(component + ": cannot read action library " + file);
   } catch (const YAML::Exception& e) {
-    throw sa::SegmentableActionsError(component + ": cannot read action library " + file + ": " + e.what());
+    throw sa::SegmentableActionsError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   }
-  return parse_library(to_json(doc), file, std::filesystem::path(file).stem().string());
+  SourceMarks marks{file, {}};
+  const json library = to_json(doc, &marks);
+  MarksScope scope(marks);
+  return parse_library(library, file, std::filesystem::path(file).stem().string());
 }
 
 class YamlLibrary final : public sa::ActionLibraryComponent {

@@ -3,6 +3,9 @@
 // mistakes in a YAML library are refused with their path.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <fstream>
+#include <filesystem>
 
 #include <functional>
 
@@ -12,6 +15,7 @@ namespace selfsim::actions_test {
 namespace {
 
 using ::testing::ElementsAre;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const std::string kButtonsYaml = std::string(SELFSIM_SOURCE_DIR) + "/actions/yaml/examples/buttons.yaml";
@@ -117,7 +121,7 @@ TEST(YamlLibrary, MistakesAreRefusedWithTheirPath) {
     return std::string();
   };
   EXPECT_THAT(error_of(nlohmann::json::parse(R"({"segments": {"push_button": {"motoin": "push"}}})")),
-              HasSubstr("library.segments.push_button: unknown key 'motoin'"));
+              HasSubstr("library.segments.push_button.motoin: unknown key 'motoin'"));
   EXPECT_THAT(error_of(nlohmann::json::parse(R"({"conditions": {"lit": {"parameters": ["target"]}}})")),
               HasSubstr("library.conditions.lit: a condition needs 'met'"));
   EXPECT_THAT(error_of(nlohmann::json::parse(R"({"conditions": {"lit": {"met": {"any": [{"property": "lit"}]}}}})")),
@@ -125,6 +129,31 @@ TEST(YamlLibrary, MistakesAreRefusedWithTheirPath) {
   EXPECT_THAT(error_of(nlohmann::json::parse(R"({"library": "a", "segments": {"s": {"motion": "m", "goal": "g",
       "preconditions": [{"condition": "c", "with": {"k": {"value": {"x": 1}}}}]}}})")),
               HasSubstr("library.segments.s.preconditions[0].with.k.value"));
+}
+
+
+TEST(YamlLibrary, MistakesInAFileNameItsLineAndColumn) {
+  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_actions_yaml_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto error_of = [&](const std::string& text) {
+    const auto file = dir / "library.yaml";
+    std::ofstream(file) << text;
+    LibraryHarness h;
+    try {
+      h.add("actions_yaml", "actions.yaml", {{"file", ParamValue{file.string()}}});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string file = (dir / "library.yaml").string();
+  EXPECT_THAT(error_of("conditions:\n  lit:\n    parameters: [target]\n    met: {object: target, property: lit}\n"
+                       "segments:\n  push:\n    goal: lit\n    motoin: push\n"),
+              HasSubstr(file + ":8:13: unknown key 'motoin'"));
+  EXPECT_THAT(error_of("conditions:\n  lit:\n    met:\n      any:\n        - {object: target}\n        - {property: lit}\n"),
+              AllOf(HasSubstr(file + ":6:11: a predicate needs 'object'"), HasSubstr("(at conditions.lit.met.any[1])")));
+  EXPECT_THAT(error_of("conditions: {lit: [\n"), HasSubstr(file + ":2:1: malformed YAML"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
