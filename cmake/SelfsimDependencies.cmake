@@ -15,3 +15,6 @@ find_package(assimp REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # The UDP motor protocol's CRC-32 (core/src/motor_system/udp_protocol.cpp).
 find_package(ZLIB REQUIRED)
+# Cameras and vision (plugins/vision, sensors/virtual_camera, sensors/opencv_camera) and
+# the CLI's `camera snapshot`; never the core library.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)

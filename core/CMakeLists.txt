@@ -38,6 +38,7 @@ target_compile_definitions(selfsim_core PRIVATE
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(selfsim ${cli_sources})
 target_link_libraries(selfsim PRIVATE selfsim_core CLI11::CLI11 yaml-cpp)
+target_link_libraries(selfsim PRIVATE ${OpenCV_LIBS})
 target_compile_options(selfsim PRIVATE -Wall -Wextra -Wpedantic)
 target_precompile_headers(selfsim PRIVATE <CLI/CLI.hpp> <Eigen/Core> <nlohmann/json.hpp> <string> <vector>)
 set_target_properties(selfsim PROPERTIES

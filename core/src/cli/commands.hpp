@@ -13,6 +13,7 @@ void add_robot_command(CLI::App& app);
 void add_guard_command(CLI::App& app);
 void add_bvh_command(CLI::App& app);
 void add_motor_server_command(CLI::App& app);
+void add_camera_command(CLI::App& app);
 
 // Thrown by a subcommand to end the program with a status after printing its own message.
 struct Exit {
