@@ -39,7 +39,10 @@ class OpenCvCamera final : public selfsim::Component {
   void start() override {
     bool opened = false;
     try {
-      opened = file_.empty() ? capture_.open(static_cast<int>(device_)) : capture_.open(file_);
+      // Named backends: FFmpeg for files, V4L2 for devices. Left to choose, OpenCV also
+      // probes GStreamer, image sequences and FireWire, which print errors of their own and
+      // leak (GStreamer's plugins, libusb) when the source cannot be opened.
+      opened = file_.empty() ? capture_.open(static_cast<int>(device_), cv::CAP_V4L2) : capture_.open(file_, cv::CAP_FFMPEG);
     } catch (const cv::Exception&) {
       opened = false;
     }
