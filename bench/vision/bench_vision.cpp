@@ -5,13 +5,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "../../tests/plugins/vision/scene.hpp"
+#include "../../tests/support/button_scene.hpp"
 #include "selfsim/vision/overhead_renderer.hpp"
 #include "selfsim/vision/vision_chain.hpp"
 
 namespace {
 
 using namespace selfsim;
+namespace scene = selfsim::test_support::scene;
 
 void BM_VisionChainPerFrame(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -20,6 +20,9 @@
 #include <mutex>
 #include <thread>
 
+#include "../../support/events.hpp"
+#include "../../support/files.hpp"
+#include "../../support/tiny_guarded_robot.hpp"
 #include "selfsim/events/event_log.hpp"
 #include "selfsim/guard/allowed_collisions.hpp"
 #include "selfsim/guard/collision_guard.hpp"
@@ -28,7 +31,6 @@
 #include "selfsim/plugin/loader.hpp"
 #include "selfsim/robot/joint_state.hpp"
 #include "selfsim/robot/robot_model.hpp"
-#include "../../support/tiny_guarded_robot.hpp"
 
 using namespace selfsim;
 using ::testing::HasSubstr;
@@ -44,9 +46,7 @@ const Eigen::Vector3d kStart(0.1, -0.2, 0.05);
 constexpr double kDt = 0.01;
 
 std::string urdf_file() {
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_udp_motor_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "tiny.urdf";
+  const auto path = test_support::scratch_dir("udp_motor") / "tiny.urdf";
   std::ofstream(path) << kTinyUrdf;
   return path.string();
 }
@@ -147,13 +147,7 @@ struct Rig {
   void ticks(int n) {
     for (int i = 0; i < n; ++i) tick();
   }
-  std::vector<Event> events(const std::string& type) const {
-    std::vector<Event> out;
-    for (const auto& e : log.events()) {
-      if (e.type == type) out.push_back(e);
-    }
-    return out;
-  }
+  std::vector<Event> events(const std::string& type) const { return test_support::of_type(log.events(), type); }
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "../../support/thrown.hpp"
 #include "selfsim/context/context_tree.hpp"
 
 namespace selfsim {
@@ -13,17 +14,7 @@ using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-// The message of the ContextError `body` throws ("" if it throws nothing).
-template <typename F>
-std::string context_error_of(F&& body) {
-  try {
-    body();
-  } catch (const ContextError& error) {
-    return error.what();
-  }
-  return "";
-}
+using test_support::thrown_message;
 
 TEST(ContextTree, EachValueTypeRoundTrips) {
   ContextTree tree;
@@ -174,7 +165,7 @@ TEST(ContextTree, SeparateRootsDoNotSeeEachOther) {
 TEST(ContextTree, RootNamesAreUniqueWhileOpen) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
-  EXPECT_THAT(context_error_of([&] { (void)tree.begin_root("robot"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)tree.begin_root("robot"); }),
               AllOf(HasSubstr("'robot'"), HasSubstr("already open")));
   robot.end();
   ContextScope again = tree.begin_root("robot");  // free again once ended
@@ -194,9 +185,9 @@ TEST(ContextTree, TwoTreesAreIndependent) {
 TEST(ContextTree, BadNamesAndKeysAreRefused) {
   ContextTree tree;
   EXPECT_THROW((void)tree.begin_root(""), ContextError);
-  EXPECT_THAT(context_error_of([&] { (void)tree.begin_root("a/b"); }), HasSubstr("may not contain '/'"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)tree.begin_root("a/b"); }), HasSubstr("may not contain '/'"));
   ContextScope robot = tree.begin_root("robot");
-  EXPECT_THAT(context_error_of([&] { (void)robot->begin_context("x/y"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)robot->begin_context("x/y"); }),
               AllOf(HasSubstr("'x/y'"), HasSubstr("under 'robot'")));
   EXPECT_THROW(robot->set("", 1), ContextError);
   EXPECT_TRUE(robot->child_names().empty());
@@ -209,7 +200,7 @@ TEST(ContextTree, MissingKeyMessageNamesKeyPathTypeAndChain) {
   ContextScope action = robot->begin_context("button_on");
   ContextScope segment = action->begin_context("push_button");
 
-  const std::string message = context_error_of([&] { (void)segment->get<ObjectRef>("target"); });
+  const std::string message = thrown_message<ContextError>([&] { (void)segment->get<ObjectRef>("target"); });
   EXPECT_THAT(message, HasSubstr("context 'robot/button_on/push_button'"));
   EXPECT_THAT(message, HasSubstr("key 'target' is missing"));
   EXPECT_THAT(message, HasSubstr("expected object, found nothing"));
@@ -221,7 +212,7 @@ TEST(ContextTree, MissingKeyMessageNamesKeyPathTypeAndChain) {
 TEST(ContextTree, MissingKeyInEmptyChainSaysSo) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
-  EXPECT_THAT(context_error_of([&] { (void)robot->get<bool>("enabled"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)robot->get<bool>("enabled"); }),
               AllOf(HasSubstr("key 'enabled' is missing"), HasSubstr("expected bool"), HasSubstr("no keys are set")));
 }
 
@@ -232,7 +223,7 @@ TEST(ContextTree, WrongTypeMessageNamesBothTypesAndWhereTheValueIs) {
   ContextScope action = robot->begin_context("button_on");
   ContextScope segment = action->begin_context("push_button");
 
-  const std::string message = context_error_of([&] { (void)segment->get<ObjectRef>("target"); });
+  const std::string message = thrown_message<ContextError>([&] { (void)segment->get<ObjectRef>("target"); });
   EXPECT_EQ(message,
             "context 'robot/button_on/push_button': key 'target' has type string, expected object "
             "(value \"button_1\", set in 'robot')");
@@ -242,7 +233,7 @@ TEST(ContextTree, TryGetAndGetOrStillRefuseTheWrongType) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
   robot->set("speed", "fast");
-  EXPECT_THAT(context_error_of([&] { (void)robot->try_get<double>("speed"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)robot->try_get<double>("speed"); }),
               AllOf(HasSubstr("key 'speed' has type string, expected double"), HasSubstr("context 'robot'")));
   EXPECT_THROW((void)robot->get_or<double>("speed", 1.0), ContextError);
 }
@@ -254,9 +245,10 @@ TEST(ContextTree, IntIsAcceptedAsDoubleButNotTheOtherWay) {
   robot->set("gain", 0.5);
   EXPECT_EQ(robot->get<double>("rate"), 10.0);
   EXPECT_EQ(robot->try_get<double>("rate"), 10.0);
-  EXPECT_THAT(context_error_of([&] { (void)robot->get<std::int64_t>("gain"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)robot->get<std::int64_t>("gain"); }),
               HasSubstr("has type double, expected int"));
-  EXPECT_THAT(context_error_of([&] { (void)robot->get<bool>("rate"); }), HasSubstr("has type int, expected bool"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)robot->get<bool>("rate"); }),
+              HasSubstr("has type int, expected bool"));
 }
 
 TEST(ContextTree, ChainDumpShowsEachLevelAndShadowing) {

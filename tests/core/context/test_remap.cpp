@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "../../support/thrown.hpp"
 #include "selfsim/context/context_tree.hpp"
 
 namespace selfsim {
@@ -15,16 +16,7 @@ using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-
-template <typename F>
-std::string context_error_of(F&& body) {
-  try {
-    body();
-  } catch (const ContextError& error) {
-    return error.what();
-  }
-  return "";
-}
+using test_support::thrown_message;
 
 TEST(ContextRemap, CopyRemapSetsTheChildKeyFromTheParent) {
   ContextTree tree;
@@ -56,7 +48,7 @@ TEST(ContextRemap, FailedCopyRemapOpensNothing) {
   ContextScope robot = tree.begin_root("robot");
   robot->set("target", ObjectRef{"button_1"});
   const std::string message =
-      context_error_of([&] { (void)robot->begin_context("unlock", {{"target", "lock_of_target"}}); });
+      thrown_message<ContextError>([&] { (void)robot->begin_context("unlock", {{"target", "lock_of_target"}}); });
   EXPECT_THAT(message, AllOf(HasSubstr("cannot open 'robot/unlock'"), HasSubstr("maps 'target' to 'lock_of_target'"),
                              HasSubstr("not set in 'robot'")));
   EXPECT_THAT(robot->child_names(), IsEmpty());
@@ -72,10 +64,10 @@ TEST(ContextRemap, SetFromParentCopiesUnderAnotherName) {
   EXPECT_EQ(child->get<ObjectRef>("target"), ObjectRef{"key_3"});
   EXPECT_FALSE(robot->contains("target"));
 
-  EXPECT_THAT(context_error_of([&] { child->set_from_parent("target", "nothing"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { child->set_from_parent("target", "nothing"); }),
               AllOf(HasSubstr("context 'robot': key 'nothing' is missing")));
   EXPECT_EQ(child->get<ObjectRef>("target"), ObjectRef{"key_3"});  // unchanged by the failure
-  EXPECT_THAT(context_error_of([&] { robot->set_from_parent("target", "key_of_door"); }),
+  EXPECT_THAT(thrown_message<ContextError>([&] { robot->set_from_parent("target", "key_of_door"); }),
               HasSubstr("is a root"));
 }
 
@@ -129,7 +121,7 @@ TEST(ContextRemap, DanglingAliasIsMissingWithAClearMessage) {
   EXPECT_FALSE(child->contains("target"));
   EXPECT_EQ(child->find("target"), std::nullopt);
   EXPECT_THAT(child->visible_keys(), IsEmpty());
-  const std::string message = context_error_of([&] { (void)child->get<ObjectRef>("target"); });
+  const std::string message = thrown_message<ContextError>([&] { (void)child->get<ObjectRef>("target"); });
   EXPECT_THAT(message, AllOf(HasSubstr("context 'robot/unlock': key 'target' is missing"),
                              HasSubstr("'target' -> 'lock_of_target' (alias in 'robot/unlock')")));
   robot->set("lock_of_target", ObjectRef{"lock_1"});  // appears later: the alias finds it
@@ -141,7 +133,7 @@ TEST(ContextRemap, WrongTypeThroughAnAliasSaysSo) {
   ContextScope robot = tree.begin_root("robot");
   robot->set("lock_of_target", "lock_1");
   ContextScope child = robot->begin_context("unlock", {Remap::alias("target", "lock_of_target")});
-  const std::string message = context_error_of([&] { (void)child->get<ObjectRef>("target"); });
+  const std::string message = thrown_message<ContextError>([&] { (void)child->get<ObjectRef>("target"); });
   EXPECT_THAT(message, AllOf(HasSubstr("key 'target' has type string, expected object"),
                              HasSubstr("set in 'robot'"), HasSubstr("via 'target' -> 'lock_of_target'")));
 }
@@ -149,7 +141,7 @@ TEST(ContextRemap, WrongTypeThroughAnAliasSaysSo) {
 TEST(ContextRemap, AliasOnARootIsRefused) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
-  EXPECT_THAT(context_error_of([&] { robot->alias("target", "other"); }), HasSubstr("is a root"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { robot->alias("target", "other"); }), HasSubstr("is a root"));
   EXPECT_FALSE(robot->contains_local("target"));
 }
 

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../../support/thrown.hpp"
 #include "selfsim/context/context_tree.hpp"
 
 namespace selfsim {
@@ -17,16 +18,7 @@ using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-
-template <typename F>
-std::string context_error_of(F&& body) {
-  try {
-    body();
-  } catch (const ContextError& error) {
-    return error.what();
-  }
-  return "";
-}
+using test_support::thrown_message;
 
 static_assert(!std::is_copy_constructible_v<ContextScope>);
 static_assert(!std::is_copy_assignable_v<ContextScope>);
@@ -69,7 +61,7 @@ TEST(ContextScope, ExplicitEndIsIdempotentAndEmptiesTheScope) {
   EXPECT_FALSE(child.has_context());
   EXPECT_FALSE(child.is_active());
   EXPECT_THAT(robot->child_names(), IsEmpty());
-  EXPECT_THAT(context_error_of([&] { (void)child->contains("x"); }), HasSubstr("holds no context"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)child->contains("x"); }), HasSubstr("holds no context"));
 }
 
 TEST(ContextScope, ReopeningGivesAFreshContext) {
@@ -96,7 +88,7 @@ TEST(ContextScope, ParentEndedBeforeChildIsSafe) {
   EXPECT_EQ(segment->path(), "robot/button_on/push_button");  // identity stays readable
   EXPECT_FALSE(segment->is_active());
   EXPECT_EQ(segment->parent(), nullptr);
-  const std::string message = context_error_of([&] { (void)segment->get<double>("speed"); });
+  const std::string message = thrown_message<ContextError>([&] { (void)segment->get<double>("speed"); });
   EXPECT_THAT(message, AllOf(HasSubstr("context 'robot/button_on/push_button' has ended"),
                              HasSubstr("its ancestor 'robot/button_on' ended while it was still open"),
                              HasSubstr("cannot read 'speed'")));
@@ -121,7 +113,7 @@ TEST(ContextScope, RootEndCascadesToAllDescendants) {
   robot.reset();
   for (const ContextScope* scope : {&a, &b, &c, &sibling}) EXPECT_FALSE(scope->is_active());
   // Every descendant names the context whose end ended it: the root.
-  EXPECT_THAT(context_error_of([&] { (void)c->contains("x"); }), HasSubstr("its ancestor 'robot' ended"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)c->contains("x"); }), HasSubstr("its ancestor 'robot' ended"));
   EXPECT_THAT(tree.root_names(), IsEmpty());
 }
 
@@ -167,7 +159,7 @@ TEST(ContextScope, MovingHandsTheContextOver) {
 
   ContextScope second(std::move(first));
   EXPECT_FALSE(first.has_context());  // NOLINT(bugprone-use-after-move): the point of the test
-  EXPECT_THAT(context_error_of([&] { (void)first.context(); }), HasSubstr("moved from"));
+  EXPECT_THAT(thrown_message<ContextError>([&] { (void)first.context(); }), HasSubstr("moved from"));
   EXPECT_EQ(&second.context(), address);  // the context itself does not move
   EXPECT_EQ(second->get<std::int64_t>("x"), 1);
   EXPECT_THAT(robot->child_names(), ElementsAre("child"));

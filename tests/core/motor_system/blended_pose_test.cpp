@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "../../support/thrown.hpp"
 #include "selfsim/motor_system/blended_pose.hpp"
 #include "selfsim/motor_system/error.hpp"
 
@@ -18,6 +19,7 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using test_support::thrown_message;
 
 // An affine map from parameters to a configuration: q = a + B p.
 struct Affine {
@@ -51,15 +53,6 @@ std::vector<BlendExample> grid(const std::function<Eigen::VectorXd(const Eigen::
     }
   }
   return out;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const MotorError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(BlendedPose, ExactAtEveryExample) {
@@ -145,20 +138,21 @@ TEST(BlendedPose, CheckRefusesOutOfRangeAndNanWithASentence) {
 TEST(BlendedPose, RefusesDuplicatedExamples) {
   auto examples = grid(curved);
   examples.push_back(examples[4]);
-  EXPECT_THAT(error_of([&] { BlendedPose("push_press", push_ranges(), examples); }),
+  EXPECT_THAT(thrown_message<MotorError>([&] { BlendedPose("push_press", push_ranges(), examples); }),
               AllOf(HasSubstr("push_press"), HasSubstr("examples 5 and 13 are at the same parameters")));
 }
 
 TEST(BlendedPose, RefusesTooFewExamples) {
-  EXPECT_THAT(error_of([] { BlendedPose("push_press", push_ranges(), {}); }),
+  EXPECT_THAT(thrown_message<MotorError>([] { BlendedPose("push_press", push_ranges(), {}); }),
               AllOf(HasSubstr("push_press"), HasSubstr("no examples")));
-  EXPECT_THAT(error_of([] {
+  EXPECT_THAT(thrown_message<MotorError>([] {
                 BlendedPose("push_press", push_ranges(),
                             {{vec({0.22, -0.30}), vec({0.0})}, {vec({0.36, -0.04}), vec({1.0})}});
               }),
               AllOf(HasSubstr("push_press"), HasSubstr("has 2 examples"), HasSubstr("2 parameters need at least 3")));
-  EXPECT_THAT(error_of([] { BlendedPose("style", {{"sadness", 0.0, 1.0}}, {{vec({0.5}), vec({1.0})}}); }),
-              HasSubstr("1 parameters need at least 2"));
+  EXPECT_THAT(
+      thrown_message<MotorError>([] { BlendedPose("style", {{"sadness", 0.0, 1.0}}, {{vec({0.5}), vec({1.0})}}); }),
+      HasSubstr("1 parameters need at least 2"));
 }
 
 TEST(BlendedPose, RefusesCollinearExamplesForTwoParameters) {
@@ -168,29 +162,30 @@ TEST(BlendedPose, RefusesCollinearExamplesForTwoParameters) {
     const double s = k / 3.0;
     line.push_back({vec({0.22 + 0.14 * s, -0.30 + 0.26 * s}), vec({s, 2.0 * s})});
   }
-  EXPECT_THAT(error_of([&] { BlendedPose("push_press", push_ranges(), line); }),
+  EXPECT_THAT(thrown_message<MotorError>([&] { BlendedPose("push_press", push_ranges(), line); }),
               AllOf(HasSubstr("push_press"), HasSubstr("lie on a line")));
 }
 
 TEST(BlendedPose, RefusesAnEmptyRangeAndNoParameters) {
-  EXPECT_THAT(error_of([] {
+  EXPECT_THAT(thrown_message<MotorError>([] {
                 BlendedPose("push_press", {{"x", 0.3, 0.3}, {"y", -0.3, -0.04}},
                             {{vec({0.3, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0})}, {vec({0.3, -0.04}), vec({2.0})}});
               }),
               AllOf(HasSubstr("push_press"), HasSubstr("parameter 'x' is empty")));
-  EXPECT_THAT(error_of([] { BlendedPose("style", {{"sadness", 1.0, 0.0}}, {{vec({0.5}), vec({1.0})}}); }),
-              HasSubstr("parameter 'sadness' is empty"));
-  EXPECT_THAT(error_of([] { BlendedPose("style", {}, {{vec({}), vec({1.0})}}); }),
+  EXPECT_THAT(
+      thrown_message<MotorError>([] { BlendedPose("style", {{"sadness", 1.0, 0.0}}, {{vec({0.5}), vec({1.0})}}); }),
+      HasSubstr("parameter 'sadness' is empty"));
+  EXPECT_THAT(thrown_message<MotorError>([] { BlendedPose("style", {}, {{vec({}), vec({1.0})}}); }),
               AllOf(HasSubstr("style"), HasSubstr("declares no parameters")));
 }
 
 TEST(BlendedPose, RefusesExamplesOfTheWrongShape) {
-  EXPECT_THAT(error_of([] {
+  EXPECT_THAT(thrown_message<MotorError>([] {
                 BlendedPose("push_press", push_ranges(),
                             {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3}), vec({1.0})}, {vec({0.36, -0.04}), vec({2.0})}});
               }),
               AllOf(HasSubstr("push_press"), HasSubstr("example 2 gives 1 parameter values, the pose has 2")));
-  EXPECT_THAT(error_of([] {
+  EXPECT_THAT(thrown_message<MotorError>([] {
                 BlendedPose("push_press", push_ranges(),
                             {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0, 2.0})},
                              {vec({0.36, -0.04}), vec({2.0})}});

@@ -10,6 +10,8 @@
 #include <functional>
 #include <memory>
 
+#include "../../support/small_arm.hpp"
+#include "../../support/thrown.hpp"
 #include "selfsim/motor_system/error.hpp"
 #include "selfsim/motor_system/motor_system.hpp"
 #include "selfsim/motor_system/movement_player.hpp"
@@ -24,39 +26,9 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::StartsWith;
-
-// A two-link arm with a spinning wrist and a gripper (its right jaw mimics the left).
-// Joint vector: shoulder (2 rad/s), elbow (1 rad/s), wrist (4 rad/s), finger_l (0.1 m/s).
-const char* const kArmUrdf = R"(<robot name="arm">
-  <link name="base"/>
-  <link name="upper_arm"/>
-  <link name="forearm"/>
-  <link name="hand"/>
-  <link name="left_jaw"/>
-  <link name="right_jaw"/>
-  <joint name="shoulder" type="revolute">
-    <parent link="base"/><child link="upper_arm"/><axis xyz="0 1 0"/>
-    <limit lower="-1.5" upper="1.5" velocity="2" effort="1"/>
-  </joint>
-  <joint name="elbow" type="revolute">
-    <parent link="upper_arm"/><child link="forearm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.5" velocity="1" effort="1"/>
-  </joint>
-  <joint name="wrist" type="continuous">
-    <parent link="forearm"/><child link="hand"/><origin xyz="0 0 0.25"/><axis xyz="0 0 1"/>
-    <limit velocity="4" effort="1"/>
-  </joint>
-  <joint name="finger_l" type="prismatic">
-    <parent link="hand"/><child link="left_jaw"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.1" effort="1"/>
-  </joint>
-  <joint name="finger_r" type="prismatic">
-    <parent link="hand"/><child link="right_jaw"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.1" effort="1"/>
-    <mimic joint="finger_l"/>
-  </joint>
-</robot>
-)";
+using test_support::arm_q;
+using test_support::small_arm;
+using test_support::thrown_message;
 
 // lift: slow enough as authored in its hold, stretched in its moves. sweep: far apart
 // poses with tiny authored durations, one step of each interpolation. aim_at: a blended
@@ -91,14 +63,8 @@ movements:
 constexpr double kDt = 0.01;
 constexpr double kSpeed = 0.8;
 
-std::shared_ptr<const robot::RobotModel> arm() {
-  static const auto model =
-      std::make_shared<const robot::RobotModel>(robot::RobotModel::parse(kArmUrdf, "arm.urdf", "."));
-  return model;
-}
-
 std::shared_ptr<const PoseGraph> graph() {
-  static const auto g = std::make_shared<const PoseGraph>(PoseGraph::parse(kGraph, "arm_graph.yaml", *arm()));
+  static const auto g = std::make_shared<const PoseGraph>(PoseGraph::parse(kGraph, "arm_graph.yaml", *small_arm()));
   return g;
 }
 
@@ -108,19 +74,13 @@ Eigen::VectorXd pose_q(const std::string& name, const PoseParameters& p = {}) {
   return q;
 }
 
-Eigen::VectorXd arm_q(double shoulder, double elbow, double wrist, double finger) {
-  Eigen::VectorXd q(4);
-  q << shoulder, elbow, wrist, finger;
-  return q;
-}
-
 MovementPlayer player(const std::string& movement, const Eigen::VectorXd& start, const PoseParameters& p = {}) {
-  return MovementPlayer(*graph(), *arm(), graph()->find_movement(movement).value(), start, p, kSpeed);
+  return MovementPlayer(*graph(), *small_arm(), graph()->find_movement(movement).value(), start, p, kSpeed);
 }
 
 // The largest |dq_j| / (dt * v_j) over one tick: at most `speed` if the player keeps to it.
 double speed_used(const Eigen::VectorXd& previous, const Eigen::VectorXd& next, double dt) {
-  return ((next - previous).cwiseAbs().array() / (dt * arm()->velocity_limits().array())).maxCoeff();
+  return ((next - previous).cwiseAbs().array() / (dt * small_arm()->velocity_limits().array())).maxCoeff();
 }
 
 PlayRequest play(const std::string& name, PoseParameters parameters = {}, std::string target = {}) {
@@ -275,7 +235,8 @@ TEST(MovementPlayer, PositionThroughAMovement) {
 }
 
 TEST(MovementPlayer, ToPoseGoesThereAndHolds) {
-  MovementPlayer p = MovementPlayer::to_pose(*graph(), *arm(), *graph()->find_pose("open"), pose_q("home"), {}, kSpeed, 2.0);
+  MovementPlayer p =
+      MovementPlayer::to_pose(*graph(), *small_arm(), *graph()->find_pose("open"), pose_q("home"), {}, kSpeed, 2.0);
   EXPECT_EQ(p.position().movement, "open");
   EXPECT_EQ(p.position().to_pose, "open");
   // 0.04 m at 0.8 x 0.1 m/s, times 1.875: 0.9375 s, then 2 s of hold.
@@ -288,28 +249,20 @@ TEST(MovementPlayer, ToPoseGoesThereAndHolds) {
 }
 
 TEST(MovementPlayer, RefusesBadParametersAndStarts) {
-  const auto error_of = [](const std::function<void()>& f) -> std::string {
-    try {
-      f();
-    } catch (const MotorError& e) {
-      return e.what();
-    }
-    return "";
-  };
-  EXPECT_EQ(error_of([] { (void)player("aim_at", pose_q("home")); }),
+  EXPECT_EQ(thrown_message<MotorError>([] { (void)player("aim_at", pose_q("home")); }),
             "movement 'aim_at': blended pose 'aim' needs parameter 'a'");
-  EXPECT_EQ(error_of([] { (void)player("aim_at", pose_q("home"), {{"a", -0.5}}); }),
+  EXPECT_EQ(thrown_message<MotorError>([] { (void)player("aim_at", pose_q("home"), {{"a", -0.5}}); }),
             "movement 'aim_at': aim: parameter a = -0.5 is outside [0, 1]");
-  EXPECT_THAT(error_of([] { (void)player("lift", Eigen::VectorXd::Zero(3)); }),
+  EXPECT_THAT(thrown_message<MotorError>([] { (void)player("lift", Eigen::VectorXd::Zero(3)); }),
               AllOf(HasSubstr("movement 'lift'"), HasSubstr("3 values, the robot has 4 degrees of freedom")));
-  EXPECT_THAT(error_of([] { (void)player("lift", arm_q(0, std::nan(""), 0, 0)); }),
+  EXPECT_THAT(thrown_message<MotorError>([] { (void)player("lift", arm_q(0, std::nan(""), 0, 0)); }),
               HasSubstr("the start configuration is not finite"));
-  EXPECT_THAT(error_of([] {
-                (void)MovementPlayer(*graph(), *arm(), *graph()->find_movement("lift"), pose_q("home"), {}, 1.5);
+  EXPECT_THAT(thrown_message<MotorError>([] {
+                (void)MovementPlayer(*graph(), *small_arm(), *graph()->find_movement("lift"), pose_q("home"), {}, 1.5);
               }),
               HasSubstr("speed must be in (0, 1]"));
-  EXPECT_THAT(error_of([] {
-                (void)MovementPlayer(*graph(), *arm(), *graph()->find_movement("lift"), pose_q("home"), {}, 0.0);
+  EXPECT_THAT(thrown_message<MotorError>([] {
+                (void)MovementPlayer(*graph(), *small_arm(), *graph()->find_movement("lift"), pose_q("home"), {}, 0.0);
               }),
               HasSubstr("speed must be in (0, 1]"));
 }
@@ -317,7 +270,7 @@ TEST(MovementPlayer, RefusesBadParametersAndStarts) {
 // --- MotorSystem -------------------------------------------------------------------------
 
 TEST(MotorSystem, StartsAtRestAndHoldsWhenIdle) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   EXPECT_TRUE(motor.idle());
   EXPECT_EQ(motor.current(), pose_q("home"));
   EXPECT_EQ(motor.position().to_pose, "home");
@@ -331,7 +284,7 @@ TEST(MotorSystem, StartsAtRestAndHoldsWhenIdle) {
 }
 
 TEST(MotorSystem, QueuesRequestsInOrderWithIdsAndStatuses) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t a = motor.request(play("lift"));
   const std::uint64_t b = motor.request(play("grab"));
   const std::uint64_t c = motor.request(play("up"));
@@ -372,7 +325,7 @@ TEST(MotorSystem, QueuesRequestsInOrderWithIdsAndStatuses) {
 }
 
 TEST(MotorSystem, TheTargetsFollowTheMovementsWithoutAJump) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   (void)motor.request(play("sweep"));
   (void)motor.request(play("lift"));
   Eigen::VectorXd previous = motor.current();
@@ -387,7 +340,7 @@ TEST(MotorSystem, TheTargetsFollowTheMovementsWithoutAJump) {
 }
 
 TEST(MotorSystem, UnknownNameFailsAtOnceWithDidYouMean) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t id = motor.request(play("lfit"));
   EXPECT_EQ(motor.status(id).state, PlayState::Failed);
   EXPECT_EQ(motor.status(id).reason, "no movement or pose 'lfit' in the pose graph (did you mean 'lift'?)");
@@ -406,7 +359,7 @@ TEST(MotorSystem, UnknownNameFailsAtOnceWithDidYouMean) {
 }
 
 TEST(MotorSystem, BlendParametersOutOfRangeFailTheRequest) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t bad = motor.request(play("aim_at", {{"a", 2.0}}));
   const std::uint64_t missing = motor.request(play("aim_at"));
   const std::uint64_t good = motor.request(play("grab"));
@@ -418,7 +371,7 @@ TEST(MotorSystem, BlendParametersOutOfRangeFailTheRequest) {
 }
 
 TEST(MotorSystem, CancelRunningHoldsWhereItIs) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t id = motor.request(play("aim_at", {{"a", 0.5}}, "button"));
   for (int k = 0; k < 40; ++k) (void)motor.step(kDt);
   const Eigen::VectorXd there = motor.step(kDt).positions;
@@ -441,7 +394,7 @@ TEST(MotorSystem, CancelRunningHoldsWhereItIs) {
 }
 
 TEST(MotorSystem, CancelQueuedDropsIt) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t a = motor.request(play("lift"));
   const std::uint64_t b = motor.request(play("grab"));
   const std::uint64_t c = motor.request(play("up"));
@@ -460,7 +413,7 @@ TEST(MotorSystem, CancelQueuedDropsIt) {
 }
 
 TEST(MotorSystem, RefusedFailsTheRunningRequestAndHoldsTheLastSafePose) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t id = motor.request(play("aim_at", {{"a", 0.5}}, "button"));
   const std::uint64_t next = motor.request(play("lift"));
   for (int k = 0; k < 30; ++k) (void)motor.step(kDt);
@@ -487,7 +440,7 @@ TEST(MotorSystem, RefusedFailsTheRunningRequestAndHoldsTheLastSafePose) {
 }
 
 TEST(MotorSystem, RefusedWithNothingQueuedHoldsTheLastSafePose) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t id = motor.request(play("lift"));
   for (int k = 0; k < 30; ++k) (void)motor.step(kDt);
   const std::uint64_t seq = motor.step(kDt).sequence;
@@ -503,7 +456,7 @@ TEST(MotorSystem, RefusedWithNothingQueuedHoldsTheLastSafePose) {
 }
 
 TEST(MotorSystem, ALaterRequestThatHadStartedRestartsFromTheLastSafePose) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t first = motor.request(play("lift"));
   const std::uint64_t second = motor.request(play("grab"));
   // Play lift to its end, and a few ticks of grab.
@@ -535,7 +488,7 @@ TEST(MotorSystem, ALaterRequestThatHadStartedRestartsFromTheLastSafePose) {
 }
 
 TEST(MotorSystem, HaltFailsEverythingAndHolds) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const std::uint64_t a = motor.request(play("lift"));
   const std::uint64_t b = motor.request(play("grab"));
   for (int k = 0; k < 10; ++k) (void)motor.step(kDt);
@@ -554,7 +507,7 @@ TEST(MotorSystem, HaltFailsEverythingAndHolds) {
 }
 
 TEST(MotorSystem, PoseRequestGoesThereAndHolds) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   PlayRequest r = play("up");
   r.hold = 1.0;
   const std::uint64_t id = motor.request(r);
@@ -581,7 +534,7 @@ TEST(MotorSystem, PoseRequestGoesThereAndHolds) {
 }
 
 TEST(MotorSystem, ContactsOnlyWhileAMovementWithATargetPlays) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   EXPECT_THAT(motor.step(kDt).contacts, IsEmpty());
   const std::uint64_t grab = motor.request(play("grab", {}, "cup"));
   const std::uint64_t lift = motor.request(play("lift", {}, "cup"));     // no contacts of its own
@@ -605,7 +558,7 @@ TEST(MotorSystem, ContactsOnlyWhileAMovementWithATargetPlays) {
 }
 
 TEST(MotorSystem, SetCurrentIsWhereTheNextMovementStarts) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   const Eigen::VectorXd measured = arm_q(-0.4, 1.9, 1.0, 0.02);
   motor.set_current(measured);
   EXPECT_EQ(motor.current(), measured);
@@ -616,7 +569,7 @@ TEST(MotorSystem, SetCurrentIsWhereTheNextMovementStarts) {
 }
 
 TEST(MotorSystem, SetCurrentOfTheWrongSizeThrows) {
-  MotorSystem motor(graph(), arm());
+  MotorSystem motor(graph(), small_arm());
   try {
     motor.set_current(Eigen::VectorXd::Zero(5));
     FAIL() << "no error";
@@ -628,13 +581,13 @@ TEST(MotorSystem, SetCurrentOfTheWrongSizeThrows) {
 }
 
 TEST(MotorSystem, RefusesABadSetup) {
-  EXPECT_THROW(MotorSystem(nullptr, arm()), MotorError);
+  EXPECT_THROW(MotorSystem(nullptr, small_arm()), MotorError);
   EXPECT_THROW(MotorSystem(graph(), nullptr), MotorError);
   MotorOptions fast;
   fast.speed = 1.5;
-  EXPECT_THROW(MotorSystem(graph(), arm(), fast), MotorError);
+  EXPECT_THROW(MotorSystem(graph(), small_arm(), fast), MotorError);
   fast.speed = 0.0;
-  EXPECT_THROW(MotorSystem(graph(), arm(), fast), MotorError);
+  EXPECT_THROW(MotorSystem(graph(), small_arm(), fast), MotorError);
   // A graph read for another robot.
   const auto other = std::make_shared<const robot::RobotModel>(robot::RobotModel::parse(
       "<robot name='one'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"

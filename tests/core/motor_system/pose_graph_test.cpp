@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 
+#include "../../support/small_arm.hpp"
 #include "selfsim/motor_system/error.hpp"
 #include "selfsim/motor_system/pose_graph.hpp"
 #include "selfsim/robot/robot_model.hpp"
@@ -19,48 +20,8 @@ using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-
-// A two-link arm with a wrist that spins, a gripper whose right finger mimics the left
-// one, and a fixed tool frame. Joint vector: shoulder, elbow, wrist, finger_l.
-const char* const kArmUrdf = R"(<robot name="arm">
-  <link name="base"/>
-  <link name="upper_arm"/>
-  <link name="forearm"/>
-  <link name="hand"/>
-  <link name="left_jaw"/>
-  <link name="right_jaw"/>
-  <link name="tool"/>
-  <joint name="shoulder" type="revolute">
-    <parent link="base"/><child link="upper_arm"/><axis xyz="0 1 0"/>
-    <limit lower="-1.5" upper="1.5" velocity="2" effort="1"/>
-  </joint>
-  <joint name="elbow" type="revolute">
-    <parent link="upper_arm"/><child link="forearm"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.5" velocity="1" effort="1"/>
-  </joint>
-  <joint name="wrist" type="continuous">
-    <parent link="forearm"/><child link="hand"/><origin xyz="0 0 0.25"/><axis xyz="0 0 1"/>
-    <limit velocity="4" effort="1"/>
-  </joint>
-  <joint name="finger_l" type="prismatic">
-    <parent link="hand"/><child link="left_jaw"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.1" effort="1"/>
-  </joint>
-  <joint name="finger_r" type="prismatic">
-    <parent link="hand"/><child link="right_jaw"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.1" effort="1"/>
-    <mimic joint="finger_l"/>
-  </joint>
-  <joint name="tool_frame" type="fixed">
-    <parent link="hand"/><child link="tool"/><origin xyz="0 0 0.1"/>
-  </joint>
-</robot>
-)";
-
-const robot::RobotModel& arm() {
-  static const robot::RobotModel model = robot::RobotModel::parse(kArmUrdf, "arm.urdf", ".");
-  return model;
-}
+using test_support::arm_q;
+using test_support::small_arm;
 
 const robot::RobotModel& leo() {
   static const robot::RobotModel model =
@@ -97,10 +58,10 @@ movements:
   raise: {path: [home, up]}
 )";
 
-PoseGraph graph(const std::string& yaml = kGraph) { return PoseGraph::parse(yaml, "test.yaml", arm()); }
+PoseGraph graph(const std::string& yaml = kGraph) { return PoseGraph::parse(yaml, "test.yaml", *small_arm()); }
 
 // The error a graph gives (fails the test if it gives none).
-InputError error_of(const std::string& yaml, const robot::RobotModel& model = arm()) {
+InputError error_of(const std::string& yaml, const robot::RobotModel& model = *small_arm()) {
   try {
     (void)PoseGraph::parse(yaml, "test.yaml", model);
   } catch (const InputError& e) {
@@ -129,7 +90,7 @@ SourceLocation location_of(const std::string& text, const std::string& needle) {
 // `yaml` gives an error at the first occurrence of `at` whose message contains every
 // fragment.
 void expect_error(const std::string& yaml, const std::string& at, const std::vector<std::string>& fragments,
-                  const robot::RobotModel& model = arm()) {
+                  const robot::RobotModel& model = *small_arm()) {
   const InputError e = error_of(yaml, model);
   const SourceLocation expected = location_of(yaml, at);
   EXPECT_EQ(e.where().file, "test.yaml");
@@ -143,12 +104,6 @@ Eigen::VectorXd config(const PoseGraph& g, const std::string& pose, const PosePa
   Eigen::VectorXd q(static_cast<Eigen::Index>(g.dof()));
   const std::string problem = g.configuration(*g.find_pose(pose), p, q);
   EXPECT_EQ(problem, "") << pose;
-  return q;
-}
-
-Eigen::VectorXd arm_q(double shoulder, double elbow, double wrist, double finger) {
-  Eigen::VectorXd q(4);
-  q << shoulder, elbow, wrist, finger;
   return q;
 }
 
@@ -276,11 +231,11 @@ TEST(PoseGraph, LoadsFromAFileAndSaysWhenItCannot) {
     std::ofstream out(file);
     out << kGraph;
   }
-  const PoseGraph g = PoseGraph::load(file, arm());
+  const PoseGraph g = PoseGraph::load(file, *small_arm());
   EXPECT_EQ(g.poses().size(), 6u);
   std::filesystem::remove(file);
   try {
-    (void)PoseGraph::load(file, arm());
+    (void)PoseGraph::load(file, *small_arm());
     FAIL() << "no error for a missing file";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr("cannot read the pose graph file"), HasSubstr(file.string())));

@@ -7,15 +7,15 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
+#include "../../support/files.hpp"
 #include "selfsim/control/control_server.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
 using ::testing::HasSubstr;
 using namespace selfsim;
+using test_support::read_text;
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,13 +27,6 @@ fs::path temp_dir(const std::string& name) {
   return dir;
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string run_demo_to_jsonl(const fs::path& out, std::uint64_t seed) {
   EventLog log;
   log.write_jsonl(out.string());
@@ -42,7 +35,7 @@ std::string run_demo_to_jsonl(const fs::path& out, std::uint64_t seed) {
   Runtime runtime(load_config(std::string(SELFSIM_SOURCE_DIR) + "/configs/demo.yaml"), log, options);
   runtime.run();
   log.flush();
-  return slurp(out);
+  return read_text(out);
 }
 
 Config real_clock_config(const std::string& extra_components = "") {

@@ -6,38 +6,26 @@
 // `selfsim camera snapshot` on it.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
 
+#include "../../support/files.hpp"
 #include "selfsim/belief_system/belief_system.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
 using ::testing::UnorderedElementsAre;
+using test_support::read_text;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kConfigs = std::string(SELFSIM_SOURCE_DIR) + "/configs";
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path temp(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("selfsim_camera_beliefs_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path temp(const std::string& name) { return test_support::scratch_dir("camera_beliefs") / name; }
 
 struct RunResult {
   std::vector<Event> events;
@@ -62,7 +50,7 @@ RunResult run(Config config) {
 
 // camera_demo.yaml, with the camera's frames also written to `video`.
 Config recorded_demo(const std::string& video) {
-  std::string text = read(kConfigs + "/camera_demo.yaml");
+  std::string text = read_text(kConfigs + "/camera_demo.yaml");
   const std::string load = "load: [";
   text.replace(text.find(load), load.size(), load + "camera_recorder, ");
   text += "  - {name: recorder, type: percept.video_recorder, params: {file: " + video + "}}\n";
@@ -163,7 +151,7 @@ namespace {
 int cli(const std::string& args, std::string* output) {
   const std::string log = temp("cli_output.txt").string();
   const int status = std::system((std::string(SELFSIM_CLI) + " " + args + " > " + log + " 2>&1").c_str());
-  *output = read(log);
+  *output = read_text(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -11,38 +11,25 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 
+#include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/runtime/runtime.hpp"
 #include "server_process.hpp"
 
 using namespace selfsim;
+using test_support::of_type;
+using test_support::read_text;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kSource = SELFSIM_SOURCE_DIR;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<Event> of_type(const std::vector<Event>& events, const std::string& type) {
-  std::vector<Event> out;
-  for (const auto& e : events) {
-    if (e.type == type) out.push_back(e);
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
-  const fs::path dir = fs::temp_directory_path() / ("selfsim_motor_udp_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test_support::scratch_dir("motor_udp");
   const fs::path stats = dir / "stats.json";
   test_support::ServerProcess server({"--robot", kSource + "/configs/robots/leo/leo.urdf", "--start-pose",
                                       kSource + "/configs/robots/leo/posegraph.yaml", "--stats-json", stats.string()});
@@ -50,7 +37,7 @@ TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
 
   // The demo with the server's port, one movement of the repertoire, and time for the
   // Action System's two pushes.
-  std::string config = read(kSource + "/configs/motor_udp_demo.yaml");
+  std::string config = read_text(kSource + "/configs/motor_udp_demo.yaml");
   config = std::regex_replace(config, std::regex("port: 9750"), "port: " + std::to_string(server.port()));
   config = std::regex_replace(config, std::regex("play: \\[[^\\]]*\\]"), "play: [nod]");
   config = std::regex_replace(config, std::regex("duration_s: 75"), "duration_s: 14");
@@ -80,7 +67,7 @@ TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
   }
   EXPECT_THAT(toggles, ::testing::ElementsAre("red:off", "blue:on"));
 
-  const nlohmann::json counters = nlohmann::json::parse(read(stats));
+  const nlohmann::json counters = nlohmann::json::parse(read_text(stats));
   EXPECT_GT(counters["applied"].get<int>(), 1000) << counters.dump();
   EXPECT_EQ(counters["stale"], 0) << counters.dump();
   fs::remove_all(dir);

@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
-#include <unistd.h>
 
+#include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
+using test_support::of_type;
+using test_support::read_text;
 
 namespace {
 
@@ -31,28 +33,12 @@ std::vector<Event> run_config(const std::string& file, std::uint64_t seed = 1) {
   return log.events();
 }
 
-std::vector<Event> of_type(const std::vector<Event>& events, const std::string& type) {
-  std::vector<Event> out;
-  for (const auto& e : events) {
-    if (e.type == type) out.push_back(e);
-  }
-  return out;
-}
-
-std::string read(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The demo with another world file and no repertoire to play, in a scratch folder; its
 // paths made absolute.
 std::string variant(const std::string& name, const std::string& world_text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_motor_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = test_support::scratch_dir("motor_" + name);
   std::ofstream(dir / "world.yaml") << world_text;
-  std::string config = read(kSource + "/configs/motor_demo.yaml");
+  std::string config = read_text(kSource + "/configs/motor_demo.yaml");
   config = std::regex_replace(config, std::regex("worlds/buttons.yaml"), (dir / "world.yaml").string());
   config = std::regex_replace(config, std::regex("robots/leo/"), kSource + "/configs/robots/leo/");
   config = std::regex_replace(config, std::regex("play: \\[[^\\]]*\\]"), "play: []");
@@ -110,7 +96,7 @@ TEST(MotorVirtualWorld, AGuardRefusalFailsThePushAndTellsTheActionWhy) {
   // Red off (blue unlocked), and the human's hand held 3 cm above the blue button (its
   // margin 2 cm, so that Leo's resting hand is clear of it), the forearm reaching back
   // across the table: the push toward blue comes within the hand's margin.
-  std::string world = read(kSource + "/configs/worlds/buttons.yaml");
+  std::string world = read_text(kSource + "/configs/worlds/buttons.yaml");
   world = std::regex_replace(world, std::regex(", on: true"), "");
   world = std::regex_replace(world, std::regex("position: \\[0.78, 0.15, 0.12\\]"), "position: [0.40, -0.17, 0.075], margin: 0.02");
   world = std::regex_replace(world, std::regex("from: \\[0.87, 0.15, 0.125\\], to: \\[1.12, 0.15, 0.21\\]"),

@@ -5,10 +5,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../../support/events.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
 using ::testing::HasSubstr;
+using test_support::of_type;
 
 namespace {
 
@@ -36,14 +38,6 @@ std::vector<Event> run(const std::string& text) {
   Runtime runtime(parse_config(text, kConfigs + "/guard_test.yaml"), log);
   runtime.run();
   return log.events();
-}
-
-std::vector<Event> of_type(const std::vector<Event>& events, const std::string& type) {
-  std::vector<Event> out;
-  for (const auto& e : events) {
-    if (e.type == type) out.push_back(e);
-  }
-  return out;
 }
 
 }  // namespace

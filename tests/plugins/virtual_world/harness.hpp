@@ -8,8 +8,6 @@
 // 5 mm radius resting on the link's origin, so its lowest point is exactly (x, y, z).
 #pragma once
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/plugin/loader.hpp"
 #include "selfsim/registry/registry.hpp"
 #include "selfsim/world/virtual_world.hpp"
@@ -25,11 +25,7 @@ namespace selfsim::world_test {
 
 namespace fs = std::filesystem;
 
-inline fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("selfsim_virtual_world_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
+inline fs::path temp_dir() { return test_support::scratch_dir("virtual_world"); }
 
 inline fs::path write(const std::string& name, const std::string& text) {
   const fs::path path = temp_dir() / name;
@@ -84,13 +80,7 @@ class CollectedEvents final : public EventSink {
  public:
   void publish(Event event) override { events.push_back(std::move(event)); }
   // The events of `type`, in order.
-  [[nodiscard]] std::vector<Event> of(const std::string& type) const {
-    std::vector<Event> out;
-    for (const auto& e : events) {
-      if (e.type == type) out.push_back(e);
-    }
-    return out;
-  }
+  [[nodiscard]] std::vector<Event> of(const std::string& type) const { return test_support::of_type(events, type); }
   std::vector<Event> events;
 };
 

@@ -5,7 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "scene.hpp"
+#include "../../support/button_scene.hpp"
 #include "selfsim/runtime/runtime.hpp"
 #include "selfsim/util/error.hpp"
 #include "selfsim/vision/calibration.hpp"
@@ -17,6 +17,7 @@
 using namespace selfsim;
 using ::testing::HasSubstr;
 namespace ps = selfsim::perception_system;
+namespace scene = selfsim::test_support::scene;
 
 namespace {
 

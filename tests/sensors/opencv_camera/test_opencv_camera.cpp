@@ -8,7 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "../../plugins/vision/scene.hpp"
+#include "../../support/button_scene.hpp"
+#include "../../support/run_error.hpp"
 #include "selfsim/perception_system/camera_frame.hpp"
 #include "selfsim/runtime/runtime.hpp"
 #include "selfsim/vision/overhead_renderer.hpp"
@@ -16,6 +17,8 @@
 using namespace selfsim;
 using ::testing::HasSubstr;
 namespace ps = selfsim::perception_system;
+namespace scene = selfsim::test_support::scene;
+using test_support::run_error;
 
 namespace {
 
@@ -45,28 +48,6 @@ components:
   - {name: vision, type: percept.vision, params: {calibration: )" + scene::calibration_path() + R"(}}
 )",
                       "opencv_camera_test.yaml");
-}
-
-// The error a run stops with, or the component_failed errors it goes on with.
-std::string error_of(Config config) {
-  EventLog log;
-  log.keep_in_memory();
-  try {
-    Runtime runtime(std::move(config), log);
-    runtime.run();
-    std::string failures;
-    for (const auto& e : log.events()) {
-      if (e.type == "component_failed") failures += e.payload["error"].get<std::string>() + "\n";
-    }
-    if (!failures.empty()) return failures;
-  } catch (const std::exception& e) {
-    std::string text = e.what();
-    if (const auto* v = dynamic_cast<const ValidationError*>(&e)) {
-      for (const auto& p : v->problems()) text += "\n" + p;
-    }
-    return text;
-  }
-  return "no error";
 }
 
 }  // namespace
@@ -147,26 +128,26 @@ TEST(OpenCvCamera, FramesOfTheWrongSizeAreRejectedWithACount) {
 
 TEST(OpenCvCamera, AFileThatCannotBeOpenedIsNamed) {
   const std::string missing = scene::temp("no_such_video.avi").string();
-  EXPECT_THAT(error_of(run_config("file: " + missing, 0.01)),
+  EXPECT_THAT(run_error(run_config("file: " + missing, 0.01)),
               HasSubstr("sensor.opencv_camera 'camera': video file '" + missing + "' cannot be opened (it does not exist)"));
   const std::string text = scene::temp("not_a_video.avi", "this is not a video\n").string();
-  EXPECT_THAT(error_of(run_config("file: " + text, 0.01)),
+  EXPECT_THAT(run_error(run_config("file: " + text, 0.01)),
               HasSubstr("video file '" + text + "' cannot be opened (not a video OpenCV can decode)"));
 }
 
 TEST(OpenCvCamera, ADeviceThatCannotBeOpenedIsNamed) {
-  EXPECT_THAT(error_of(run_config("device: 57", 0.01)), HasSubstr("sensor.opencv_camera 'camera': camera device 57 cannot be opened"));
+  EXPECT_THAT(run_error(run_config("device: 57", 0.01)), HasSubstr("sensor.opencv_camera 'camera': camera device 57 cannot be opened"));
 }
 
 TEST(OpenCvCamera, ItNeedsEitherADeviceOrAFile) {
-  EXPECT_THAT(error_of(run_config("loop: true", 0.01)), HasSubstr("give either 'device'"));
-  EXPECT_THAT(error_of(run_config("device: 0, file: x.avi", 0.01)), HasSubstr("not both or neither"));
+  EXPECT_THAT(run_error(run_config("loop: true", 0.01)), HasSubstr("give either 'device'"));
+  EXPECT_THAT(run_error(run_config("device: 0, file: x.avi", 0.01)), HasSubstr("not both or neither"));
 }
 
 TEST(OpenCvCamera, AMissingOrMalformedCalibrationIsNamed) {
   const std::string video = write_video("for_calibration.avi", 1, 99);
   const std::string missing = scene::temp("missing_calibration.yaml").string();
-  EXPECT_THAT(error_of(run_config("file: " + video, 0.01, missing)), HasSubstr(missing + ": calibration file does not exist"));
+  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, missing)), HasSubstr(missing + ": calibration file does not exist"));
   const std::string broken = scene::temp("broken_calibration.yaml", "%YAML:1.0\n---\nimage_width: 640\n").string();
-  EXPECT_THAT(error_of(run_config("file: " + video, 0.01, broken)), HasSubstr(broken + ": calibration has no 'image_height'"));
+  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, broken)), HasSubstr(broken + ": calibration has no 'image_height'"));
 }

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../../support/button_scene.hpp"
+#include "../../support/run_error.hpp"
 #include "selfsim/perception_system/camera_frame.hpp"
 #include "selfsim/perception_system/percept_datum.hpp"
 #include "selfsim/runtime/runtime.hpp"
@@ -11,6 +13,8 @@
 using namespace selfsim;
 using ::testing::HasSubstr;
 namespace ps = selfsim::perception_system;
+using test_support::run_error;
+using test_support::scene::calibration_path;
 
 namespace {
 
@@ -24,34 +28,12 @@ robot: {model: )" + kSource + R"(/configs/robots/leo/leo.urdf}
 components:
 )";
   if (with_world) text += "  - {name: world, type: world.virtual, params: {file: " + kSource + "/configs/worlds/buttons.yaml}}\n";
-  text += "  - {name: camera, type: sensor.virtual_camera, params: {calibration: " + kSource +
-          "/configs/cameras/overhead.yaml" + (camera_params.empty() ? "" : ", " + camera_params) + "}}\n";
+  text += "  - {name: camera, type: sensor.virtual_camera, params: {calibration: " + calibration_path() +
+          (camera_params.empty() ? "" : ", " + camera_params) + "}}\n";
   if (with_vision) {
-    text += "  - {name: vision, type: percept.vision, params: {calibration: " + kSource + "/configs/cameras/overhead.yaml}}\n";
+    text += "  - {name: vision, type: percept.vision, params: {calibration: " + calibration_path() + "}}\n";
   }
   return parse_config(text, "virtual_camera_test.yaml");
-}
-
-// The error a run stops with, or the component_failed errors it goes on with.
-std::string error_of(Config config) {
-  EventLog log;
-  log.keep_in_memory();
-  try {
-    Runtime runtime(std::move(config), log);
-    runtime.run();
-    std::string failures;
-    for (const auto& e : log.events()) {
-      if (e.type == "component_failed") failures += e.payload["error"].get<std::string>() + "\n";
-    }
-    if (!failures.empty()) return failures;
-  } catch (const std::exception& e) {
-    std::string text = e.what();
-    if (const auto* v = dynamic_cast<const ValidationError*>(&e)) {
-      for (const auto& p : v->problems()) text += "\n" + p;
-    }
-    return text;
-  }
-  return "no error";
 }
 
 // The buttons of buttons.yaml and the centre of the back of its hand.
@@ -152,12 +134,12 @@ TEST(VirtualCamera, AnOccludedButtonIsNotSeen) {
 }
 
 TEST(VirtualCamera, WithoutItsWorldItSaysWhichWorldIsMissing) {
-  EXPECT_THAT(error_of(run_config("", true, false)),
+  EXPECT_THAT(run_error(run_config("", true, false)),
               HasSubstr("sensor.virtual_camera 'camera': no world.virtual component named 'world'"));
 }
 
 TEST(VirtualCamera, BadParametersAreNamed) {
-  EXPECT_THAT(error_of(run_config("occlusion: [1, 2, 3]")), HasSubstr("'occlusion' must be null or [x, y, width, height]"));
+  EXPECT_THAT(run_error(run_config("occlusion: [1, 2, 3]")), HasSubstr("'occlusion' must be null or [x, y, width, height]"));
   EventLog log;
   const std::string missing = kSource + "/configs/cameras/no_such_camera.yaml";
   auto config = parse_config(R"(plugins: {load: [virtual_camera]}
@@ -166,7 +148,7 @@ components:
   - {name: camera, type: sensor.virtual_camera, params: {calibration: )" + missing + R"(}}
 )",
                              "bad.yaml");
-  const std::string error = error_of(std::move(config));
+  const std::string error = run_error(std::move(config));
   EXPECT_THAT(error, HasSubstr(missing));
   EXPECT_THAT(error, HasSubstr("calibration file does not exist"));
 }

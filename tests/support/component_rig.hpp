@@ -1,0 +1,92 @@
+// Test support: one plugin component ticked by hand, outside a Runtime (the approach of
+// tests/sensors/bvh): its plugin loaded into a registry of its own, the component made
+// from its parameters' defaults and the test's values, configured on a bus of its own,
+// and ticked one tick at a time with the events it publishes kept in memory.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "selfsim/events/event_log.hpp"
+#include "selfsim/plugin/loader.hpp"
+#include "selfsim/registry/registry.hpp"
+
+namespace selfsim::test_support {
+
+class ComponentRig {
+ public:
+  // `plugin_file`: the plugin's .so; `params`: JSON values by parameter name (strings,
+  // booleans, integers and numbers become those parameter types, anything else stays JSON).
+  ComponentRig(const std::string& plugin_file, const std::string& type, const nlohmann::json& params,
+               std::string name = "rig")
+      : name_(std::move(name)) {
+    PluginLoader(registry_).load(plugin_file);
+    log_.keep_in_memory();
+    const auto registered = registry_.find(type);
+    if (!registered) throw Error(plugin_file + " registers no type '" + type + "'");
+    ComponentArgs args;
+    args.name = name_;
+    args.type = type;
+    for (const auto& spec : registered->info.params) {
+      if (spec.default_value) args.params.set(spec.name, *spec.default_value);
+    }
+    for (const auto& [key, value] : params.items()) {
+      if (value.is_string()) {
+        args.params.set(key, value.get<std::string>());
+      } else if (value.is_boolean()) {
+        args.params.set(key, value.get<bool>());
+      } else if (value.is_number_integer()) {
+        args.params.set(key, value.get<std::int64_t>());
+      } else if (value.is_number()) {
+        args.params.set(key, value.get<double>());
+      } else {
+        args.params.set(key, value);
+      }
+    }
+    component_ = registry_.create(args);
+    Setup setup(bus_, services_, name_);
+    component_->configure(setup);
+  }
+  ComponentRig(const ComponentRig&) = delete;
+  ComponentRig& operator=(const ComponentRig&) = delete;
+  ~ComponentRig() {
+    if (started_) component_->stop();
+  }
+
+  // A consumer of one of the component's channels, as another component would hold it.
+  template <typename T>
+  [[nodiscard]] Subscriber<T> consume(const std::string& channel) {
+    return bus_.consume<T>("test", channel);
+  }
+
+  void start() {
+    component_->start();
+    started_ = true;
+  }
+  void stop() {
+    if (started_) component_->stop();
+    started_ = false;
+  }
+  // Tick `index` at t = index * dt, as the scheduler runs it.
+  void tick(std::uint64_t index, double dt) {
+    bus_.begin_tick(index);
+    TickContext context(static_cast<double>(index) * dt, dt, index, log_, name_);
+    component_->tick(context);
+  }
+  [[nodiscard]] std::vector<Event> events() const { return log_.events(); }
+  [[nodiscard]] Component& component() { return *component_; }
+
+ private:
+  // First, so it goes last: the component, its channels' values and events hold its code.
+  Registry registry_;
+  Bus bus_;
+  Services services_;
+  EventLog log_;
+  std::string name_;
+  std::shared_ptr<Component> component_;
+  bool started_ = false;
+};
+
+}  // namespace selfsim::test_support
