@@ -1,6 +1,7 @@
 // percept.tree: the Perception System as one component. Builds a percept tree from a
-// YAML file (or an inline `tree` parameter) with the core's percept kinds, pushes every
-// datum of its input channels through it, and posts one PerceptCollection per datum.
+// YAML file (or an inline `tree` parameter) with the core's percept kinds and every kind
+// a loaded plugin registered (registrar.add_percept_kind), pushes every datum of its input
+// channels through it, and posts one PerceptCollection per datum.
 // Bad input (NaN/Inf, out of range) is dropped and counted, never passed on; a sensor
 // that stops delivering is reported stale.
 #include <memory>
@@ -16,8 +17,10 @@ namespace ps = selfsim::perception_system;
 using selfsim::ComponentArgs;
 using selfsim::ParamSpec;
 
-ps::PerceptTree build_tree(const ComponentArgs& args) {
-  const auto factory = ps::PerceptFactory::with_standard_kinds();
+// The kinds are taken from the registry once, here: a plugin loaded later adds its kinds
+// to trees built after it, not to this one.
+ps::PerceptTree build_tree(const ComponentArgs& args, const selfsim::Registry& registry) {
+  const auto factory = ps::PerceptFactory::with_registered_kinds(registry);
   const std::string& file = args.params.get_string("file");
   const nlohmann::json& inline_tree = args.params.get_json("tree");
   const bool has_inline = !inline_tree.is_null();
@@ -32,8 +35,8 @@ ps::PerceptTree build_tree(const ComponentArgs& args) {
 
 class PerceptTreeComponent final : public selfsim::Component {
  public:
-  explicit PerceptTreeComponent(const ComponentArgs& args)
-      : tree_(build_tree(args)),
+  PerceptTreeComponent(const ComponentArgs& args, const selfsim::Registry& registry)
+      : tree_(build_tree(args, registry)),
         inputs_(args.params.get_string_list("inputs")),
         output_(args.params.get_string("output")),
         watch_(args.params.get_double("stale_after_s"), args.params.get_string_list("sensors")) {
@@ -97,7 +100,8 @@ SELFSIM_PLUGIN(perception, "0.1.0") {
   registrar.add<PerceptTreeComponent>(
       "percept.tree",
       "The Perception System: a tree of percepts (kinds visual, mocap, face, auditory, modality, object_class, "
-      "colour, lit, position, hand) read from YAML; one PerceptCollection per datum",
+      "colour, lit, position, hand, and every percept kind a loaded plugin registers) read from YAML; one "
+      "PerceptCollection per datum",
       {ParamSpec::Path("file", "", "Percept tree YAML (see plugins/perception/README.md); or give 'tree'"),
        ParamSpec::Json("tree", nullptr, "The tree inline: a list of percept nodes {kind, name, pass, children, ...}"),
        ParamSpec::StringList("inputs", {"percepts"}, "Channels of PerceptDatum events to read"),

@@ -1,7 +1,11 @@
+// `selfsim plugins`: loads every plugin in the search path (and --load files) into a
+// scratch registry and lists what each provides: component types with their parameters
+// and percept kinds; --describe prints one type or percept kind, --json the same as JSON.
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "selfsim/perception_system/percept_factory.hpp"
 #include "selfsim/plugin/loader.hpp"
 #include "selfsim/util/nearest.hpp"
 
@@ -31,6 +35,24 @@ nlohmann::json type_json(const RegisteredType& t) {
           {"params", params}};
 }
 
+nlohmann::json percept_kind_json(const RegisteredPerceptKind& k) {
+  return {{"kind", k.info.name},
+          {"tree_kind", k.info.kind()},
+          {"summary", k.info.summary},
+          {"plugin", k.plugin.name},
+          {"plugin_version", k.plugin.version},
+          {"file", k.plugin.path}};
+}
+
+// The kinds every percept tree has without a plugin, named as plugin kinds are: percept.KIND.
+nlohmann::json standard_percept_kinds_json(const perception_system::PerceptFactory& standard) {
+  nlohmann::json kinds = nlohmann::json::array();
+  for (const auto& kind : standard.kinds()) {
+    kinds.push_back({{"kind", "percept." + kind}, {"tree_kind", kind}, {"summary", standard.find(kind)->summary}});
+  }
+  return kinds;
+}
+
 void print_params(const RegisteredType& t) {
   if (t.info.params.empty()) {
     std::cout << "    (no parameters)\n";
@@ -47,7 +69,8 @@ void print_params(const RegisteredType& t) {
 }  // namespace
 
 void add_plugins_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plugins", "List the plugins found and the component types they provide");
+  auto* cmd =
+      app.add_subcommand("plugins", "List the plugins found and the component types and percept kinds they provide");
   struct Options {
     std::string describe;
     bool json = false;
@@ -55,7 +78,8 @@ void add_plugins_command(CLI::App& app) {
     std::vector<std::string> files;
   };
   auto options = std::make_shared<Options>();
-  cmd->add_option("--describe", options->describe, "Print one type's parameters (name, type, default, range, doc)");
+  cmd->add_option("--describe", options->describe,
+                  "Print one type's parameters (name, type, default, range, doc), or a percept kind's summary");
   cmd->add_flag("--json", options->json, "Print JSON instead of text");
   cmd->add_option("--plugin-path", options->plugin_paths, "Also search DIR for plugins (repeatable)");
   cmd->add_option("--load", options->files, "Also load this plugin file (repeatable)");
@@ -75,11 +99,40 @@ void add_plugins_command(CLI::App& app) {
         if (!options->json) std::cerr << "skipped: " << e.what() << "\n";
       }
     }
+    const auto standard = perception_system::PerceptFactory::with_standard_kinds();
     if (!options->describe.empty()) {
       auto type = registry.find(options->describe);
+      const std::string role = "percept.";
+      if (auto kind = registry.find_percept_kind(options->describe); !type && kind) {
+        if (options->json) {
+          std::cout << percept_kind_json(*kind).dump(2) << "\n";
+        } else {
+          std::cout << kind->info.name << " — " << kind->info.summary << "\n  percept kind (write 'kind: "
+                    << kind->info.kind() << "' in a percept.tree's tree), from plugin " << kind->plugin.name << " "
+                    << kind->plugin.version << " (" << kind->plugin.path << ")\n";
+        }
+        return;
+      }
+      if (!type && options->describe.starts_with(role) && standard.has(options->describe.substr(role.size()))) {
+        const std::string tree_kind = options->describe.substr(role.size());
+        const std::string& summary = standard.find(tree_kind)->summary;
+        if (options->json) {
+          std::cout << nlohmann::json{{"kind", options->describe}, {"tree_kind", tree_kind}, {"summary", summary},
+                                      {"plugin", ""}}
+                           .dump(2)
+                    << "\n";
+        } else {
+          std::cout << options->describe << " — " << summary << "\n  percept kind (write 'kind: " << tree_kind
+                    << "' in a percept.tree's tree), built into the core\n";
+        }
+        return;
+      }
       if (!type) {
-        std::string sentence = "no plugin provides type '" + options->describe + "'";
-        if (auto near = nearest_name(options->describe, registry.type_names())) {
+        std::vector<std::string> names = registry.type_names();
+        for (const auto& kind : registry.percept_kind_names()) names.push_back(kind);
+        for (const auto& kind : standard.kinds()) names.push_back(role + kind);
+        std::string sentence = "no plugin provides type or percept kind '" + options->describe + "'";
+        if (auto near = nearest_name(options->describe, names)) {
           sentence += " (did you mean '" + *near + "'?)";
         }
         std::cerr << sentence << "\n";
@@ -96,16 +149,22 @@ void add_plugins_command(CLI::App& app) {
       return;
     }
     if (options->json) {
-      nlohmann::json out{{"search_path", search}, {"plugins", nlohmann::json::array()}, {"rejected", rejected}};
+      nlohmann::json out{{"search_path", search},
+                         {"plugins", nlohmann::json::array()},
+                         {"core_percept_kinds", standard_percept_kinds_json(standard)},
+                         {"rejected", rejected}};
       for (const auto& plugin : registry.plugins()) {
         nlohmann::json types = nlohmann::json::array();
         for (const auto& name : plugin.types) types.push_back(type_json(*registry.find(name)));
+        nlohmann::json kinds = nlohmann::json::array();
+        for (const auto& name : plugin.percept_kinds) kinds.push_back(percept_kind_json(*registry.find_percept_kind(name)));
         out["plugins"].push_back({{"name", plugin.name},
                                   {"version", plugin.version},
                                   {"file", plugin.path},
                                   {"compiler", plugin.compiler},
                                   {"selfsim_version", plugin.selfsim_version},
-                                  {"types", types}});
+                                  {"types", types},
+                                  {"percept_kinds", kinds}});
       }
       std::cout << out.dump(2) << "\n";
       return;
@@ -124,7 +183,15 @@ void add_plugins_command(CLI::App& app) {
                   << "\n";
         print_params(*type);
       }
+      for (const auto& name : plugin.percept_kinds) {
+        auto kind = registry.find_percept_kind(name);
+        std::cout << "  " << name << " [percept kind, 'kind: " << kind->info.kind() << "' in a tree] — "
+                  << kind->info.summary << "\n";
+      }
     }
+    std::cout << "percept kinds built into the core:";
+    for (const auto& kind : standard.kinds()) std::cout << " " << kind;
+    std::cout << "\n";
   });
 }
 

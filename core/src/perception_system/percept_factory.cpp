@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "selfsim/perception_system/percepts.hpp"
+#include "selfsim/registry/registry.hpp"
 #include "selfsim/util/nearest.hpp"
 
 namespace selfsim::perception_system {
@@ -37,7 +38,10 @@ std::unique_ptr<Percept> PerceptFactory::build(const std::string& kind, const st
   const Kind* k = find(kind);
   if (!k) {
     std::string message = "unknown percept kind '" + kind + "'";
-    if (auto near = nearest_name(kind, kinds())) message += "; did you mean '" + *near + "'?";
+    const std::string role = "percept.";
+    if (kind.starts_with(role) && has(kind.substr(role.size()))) {
+      message += "; a tree names a kind without its role: write 'kind: " + kind.substr(role.size()) + "'";
+    } else if (auto near = nearest_name(kind, kinds())) message += "; did you mean '" + *near + "'?";
     else {
       message += "; kinds are ";
       bool first = true;
@@ -124,6 +128,62 @@ PerceptFactory PerceptFactory::with_standard_kinds() {
           if (agent != "human" && agent != "robot") p.fail("agent", "'agent' must be human or robot, not '" + agent + "'");
           return std::make_unique<HandPercept>(name, agent);
         });
+  return f;
+}
+
+bool PerceptFactory::is_standard_kind(const std::string& kind) {
+  static const PerceptFactory standard = with_standard_kinds();
+  return standard.has(kind);
+}
+
+namespace {
+
+// A percept a plugin's builder made. Its code (vtable, destructor) is the plugin's, so it
+// holds the registered kind, and through it the plugin's library, for as long as it lives.
+class PluginPercept final : public Percept {
+ public:
+  PluginPercept(std::shared_ptr<const RegisteredPerceptKind> kind, std::unique_ptr<Percept> made)
+      : Percept(made->name()), kind_(std::move(kind)), made_(std::move(made)) {}
+
+  [[nodiscard]] double evaluate(const PerceptDatum& datum, PerceptCollection& out) const override {
+    return made_->evaluate(datum, out);
+  }
+
+ private:
+  std::shared_ptr<const RegisteredPerceptKind> kind_;  // declared first: outlives made_
+  std::unique_ptr<Percept> made_;
+};
+
+std::string kind_origin(const RegisteredPerceptKind& kind) {
+  return "percept kind '" + kind.info.kind() + "' (" + kind.info.name + " from plugin '" + kind.plugin.name + "')";
+}
+
+}  // namespace
+
+PerceptFactory PerceptFactory::with_registered_kinds(const Registry& registry) {
+  PerceptFactory f = with_standard_kinds();
+  for (const auto& registered : registry.percept_kinds()) {
+    f.add(registered->info.kind(), registered->info.summary,
+          [registered](const std::string& name, const PerceptParams& params) -> std::unique_ptr<Percept> {
+            std::unique_ptr<Percept> made;
+            try {
+              made = registered->info.build(name, params);
+            } catch (const InputError&) {
+              throw;
+            } catch (const std::exception& e) {
+              throw InputError(params.node_location(),
+                               kind_origin(*registered) + " could not build '" + name + "': " + e.what());
+            } catch (...) {
+              throw InputError(params.node_location(), kind_origin(*registered) + " could not build '" + name +
+                                                           "': its builder threw a non-standard exception");
+            }
+            if (!made) {
+              throw InputError(params.node_location(),
+                               kind_origin(*registered) + " could not build '" + name + "': its builder returned nothing");
+            }
+            return std::make_unique<PluginPercept>(registered, std::move(made));
+          });
+  }
   return f;
 }
 

@@ -34,6 +34,13 @@ const ParamSpec* TypeInfo::find_param(const std::string& param) const {
 
 void PluginRegistrar::add(TypeInfo info) { types_.push_back(std::move(info)); }
 
+void PluginRegistrar::add_percept_kind(PerceptKindInfo info) { percept_kinds_.push_back(std::move(info)); }
+
+void PluginRegistrar::add_percept_kind(std::string name, std::string summary,
+                                       perception_system::PerceptFactory::Builder build) {
+  add_percept_kind(PerceptKindInfo{std::move(name), std::move(summary), std::move(build)});
+}
+
 namespace {
 
 void check_type_name(const std::string& plugin, const TypeInfo& info) {
@@ -49,7 +56,13 @@ void check_type_name(const std::string& plugin, const TypeInfo& info) {
     throw Error("plugin '" + plugin + "' registers type '" + info.name + "' with unknown role '" + info.role() +
                 "'; roles are " + list);
   }
-  if (!info.factory) throw Error("plugin '" + plugin + "' registers type '" + info.name + "' without a factory");
+  if (!info.factory && !info.factory_with_registry) {
+    throw Error("plugin '" + plugin + "' registers type '" + info.name + "' without a factory");
+  }
+  if (info.factory && info.factory_with_registry) {
+    throw Error("plugin '" + plugin + "' registers type '" + info.name +
+                "' with two factories (factory and factory_with_registry); give one");
+  }
   for (std::size_t i = 0; i < info.params.size(); ++i) {
     for (std::size_t j = i + 1; j < info.params.size(); ++j) {
       if (info.params[i].name == info.params[j].name) {
@@ -60,45 +73,104 @@ void check_type_name(const std::string& plugin, const TypeInfo& info) {
   }
 }
 
+bool is_kind_character(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+void check_percept_kind_name(const std::string& plugin, const PerceptKindInfo& info) {
+  const std::string role = "percept.";
+  const std::string kind = info.name.starts_with(role) ? info.name.substr(role.size()) : std::string();
+  if (kind.empty() || !std::all_of(kind.begin(), kind.end(), is_kind_character)) {
+    throw Error("plugin '" + plugin + "' registers percept kind '" + info.name +
+                "', which is not of the form percept.KIND with KIND made of letters, digits and '_' "
+                "(for example percept.pressure, written 'kind: pressure' in a percept tree)");
+  }
+  if (perception_system::PerceptFactory::is_standard_kind(kind)) {
+    throw Error("plugin '" + plugin + "' registers percept kind '" + info.name + "', but '" + kind +
+                "' is one of the core's standard percept kinds; nothing from '" + plugin + "' was registered");
+  }
+  if (!info.build) throw Error("plugin '" + plugin + "' registers percept kind '" + info.name + "' without a builder");
+}
+
+std::string from_path(const PluginInfo& plugin) {
+  return plugin.path.empty() ? std::string() : " from " + plugin.path;
+}
+
 }  // namespace
 
-void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library, std::vector<TypeInfo> types) {
+void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library, std::vector<TypeInfo> types,
+                      std::vector<PerceptKindInfo> percept_kinds) {
   std::unique_lock lock(mutex_);
   for (const auto& existing : plugins_) {
     if (existing.name == plugin.name) {
-      throw Error("plugin '" + plugin.name + "' is already loaded" +
-                  (existing.path.empty() ? std::string() : " from " + existing.path) +
-                  "; nothing from " + (plugin.path.empty() ? plugin.name : plugin.path) + " was registered");
+      throw Error("plugin '" + plugin.name + "' is already loaded" + from_path(existing) + "; nothing from " +
+                  (plugin.path.empty() ? plugin.name : plugin.path) + " was registered");
     }
   }
+  const std::string nothing = "; nothing from '" + plugin.name + "' was registered";
+  // Types and kinds share one namespace: a name is refused if it exists as either.
+  auto refuse_if_taken = [&](const std::string& what, const std::string& name) {
+    for (const auto& existing : types_) {
+      if (existing->info.name == name) {
+        throw Error("plugin '" + plugin.name + "' registers " + what + " '" + name + "', which plugin '" +
+                    existing->plugin.name + "' already registered" + from_path(existing->plugin) +
+                    (what == "type" ? "" : " as a component type") + nothing);
+      }
+    }
+    for (const auto& existing : percept_kinds_) {
+      if (existing->info.name == name) {
+        throw Error("plugin '" + plugin.name + "' registers " + what + " '" + name + "', which plugin '" +
+                    existing->plugin.name + "' already registered" + from_path(existing->plugin) +
+                    (what == "type" ? " as a percept kind" : "") + nothing);
+      }
+    }
+  };
   for (std::size_t i = 0; i < types.size(); ++i) {
     check_type_name(plugin.name, types[i]);
     for (std::size_t j = 0; j < i; ++j) {
       if (types[j].name == types[i].name) {
-        throw Error("plugin '" + plugin.name + "' registers type '" + types[i].name +
-                    "' twice; nothing from it was registered");
+        throw Error("plugin '" + plugin.name + "' registers type '" + types[i].name + "' twice" + nothing);
       }
     }
-    for (const auto& existing : types_) {
-      if (existing->info.name == types[i].name) {
-        throw Error("plugin '" + plugin.name + "' registers type '" + types[i].name + "', which plugin '" +
-                    existing->plugin.name + "' already registered" +
-                    (existing->plugin.path.empty() ? std::string() : " from " + existing->plugin.path) +
-                    "; nothing from '" + plugin.name + "' was registered");
+    refuse_if_taken("type", types[i].name);
+  }
+  for (std::size_t i = 0; i < percept_kinds.size(); ++i) {
+    check_percept_kind_name(plugin.name, percept_kinds[i]);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (percept_kinds[j].name == percept_kinds[i].name) {
+        throw Error("plugin '" + plugin.name + "' registers percept kind '" + percept_kinds[i].name + "' twice" +
+                    nothing);
       }
     }
+    for (const auto& own : types) {
+      if (own.name == percept_kinds[i].name) {
+        throw Error("plugin '" + plugin.name + "' registers '" + own.name + "' both as a type and as a percept kind" +
+                    nothing);
+      }
+    }
+    refuse_if_taken("percept kind", percept_kinds[i].name);
   }
   plugin.types.clear();
   for (const auto& t : types) plugin.types.push_back(t.name);
-  // Nothing below throws except allocation; build the new list aside and swap it in.
+  plugin.percept_kinds.clear();
+  for (const auto& k : percept_kinds) plugin.percept_kinds.push_back(k.name);
+  // Nothing below throws except allocation; build the new lists aside and swap them in.
+  auto by_name = [](const auto& a, const auto& b) { return a->info.name < b->info.name; };
   auto next = types_;
   for (auto& t : types) {
     next.push_back(std::make_shared<const RegisteredType>(RegisteredType{library, std::move(t), plugin}));
   }
-  std::sort(next.begin(), next.end(), [](const auto& a, const auto& b) { return a->info.name < b->info.name; });
+  std::sort(next.begin(), next.end(), by_name);
+  auto next_kinds = percept_kinds_;
+  for (auto& k : percept_kinds) {
+    next_kinds.push_back(
+        std::make_shared<const RegisteredPerceptKind>(RegisteredPerceptKind{library, std::move(k), plugin}));
+  }
+  std::sort(next_kinds.begin(), next_kinds.end(), by_name);
   auto next_plugins = plugins_;
   next_plugins.push_back(std::move(plugin));
   types_.swap(next);
+  percept_kinds_.swap(next_kinds);
   plugins_.swap(next_plugins);
 }
 
@@ -140,16 +212,41 @@ std::size_t Registry::size() const {
   return types_.size();
 }
 
+std::shared_ptr<const RegisteredPerceptKind> Registry::find_percept_kind(const std::string& name) const {
+  std::shared_lock lock(mutex_);
+  for (const auto& k : percept_kinds_) {
+    if (k->info.name == name) return k;
+  }
+  return nullptr;
+}
+
+std::vector<std::shared_ptr<const RegisteredPerceptKind>> Registry::percept_kinds() const {
+  std::shared_lock lock(mutex_);
+  return percept_kinds_;
+}
+
+std::vector<std::string> Registry::percept_kind_names() const {
+  std::shared_lock lock(mutex_);
+  std::vector<std::string> names;
+  for (const auto& k : percept_kinds_) names.push_back(k->info.name);
+  return names;
+}
+
 std::shared_ptr<Component> Registry::create(const ComponentArgs& args) const {
   auto type = find(args.type);
   if (!type) {
     std::string sentence = "component '" + args.name + "' has unknown type '" + args.type + "'";
-    if (auto near = nearest_name(args.type, type_names())) sentence += " (did you mean '" + *near + "'?)";
+    if (auto kind = find_percept_kind(args.type)) {
+      sentence += ": it is a percept kind (from plugin '" + kind->plugin.name + "'), not a component type; use it as 'kind: " +
+                  kind->info.kind() + "' in a percept.tree's tree";
+    } else if (auto near = nearest_name(args.type, type_names())) {
+      sentence += " (did you mean '" + *near + "'?)";
+    }
     throw Error(sentence);
   }
   std::unique_ptr<Component> made;
   try {
-    made = type->info.factory(args);
+    made = type->info.factory_with_registry ? type->info.factory_with_registry(args, *this) : type->info.factory(args);
   } catch (const std::exception& e) {
     throw Error("component '" + args.name + "' (type " + args.type + " from plugin '" + type->plugin.name +
                 "') could not be created: " + e.what());

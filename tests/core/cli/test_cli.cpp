@@ -48,7 +48,7 @@ TEST(Cli, VersionNamesTheAbi) {
   Result r = run("version");
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.output, HasSubstr("selfsim 0."));
-  EXPECT_THAT(r.output, HasSubstr("plugin ABI 1"));
+  EXPECT_THAT(r.output, HasSubstr("plugin ABI 2"));
 }
 
 TEST(Cli, PluginsListsTheExamplePluginWithParameters) {

@@ -9,6 +9,10 @@ selfsim_add_test_plugin(fixture_wrong_size SOURCES ${fixtures}/wrong_manifest_si
 selfsim_add_test_plugin(fixture_no_entry SOURCES ${fixtures}/no_entry_plugin.cpp)
 selfsim_add_test_plugin(fixture_slow SOURCES ${fixtures}/slow_register_plugin.cpp)
 selfsim_add_test_plugin(fixture_lifetime SOURCES ${fixtures}/lifetime_plugin.cpp)
+# Percept kinds from plugins: one kind, a plugin clashing with it, one named like a type.
+selfsim_add_test_plugin(fixture_percept_kind SOURCES ${fixtures}/percept_kind_plugin.cpp)
+selfsim_add_test_plugin(fixture_same_percept_kind SOURCES ${fixtures}/same_percept_kind_plugin.cpp)
+selfsim_add_test_plugin(fixture_kind_named_like_type SOURCES ${fixtures}/kind_named_like_type_plugin.cpp)
 # Not a shared object: a text file with a plugin's name.
 file(WRITE ${SELFSIM_TEST_PLUGIN_DIR}/selfsim_fixture_not_elf.so "this is not a shared object\n")
 
@@ -18,4 +22,5 @@ add_dependencies(test_core_plugin
   selfsim_plugin_fixture_good selfsim_plugin_fixture_same_types selfsim_plugin_fixture_throws
   selfsim_plugin_fixture_half_throws selfsim_plugin_fixture_wrong_abi selfsim_plugin_fixture_wrong_size
   selfsim_plugin_fixture_no_entry selfsim_plugin_fixture_slow selfsim_plugin_fixture_lifetime
-  selfsim_plugin_example)
+  selfsim_plugin_fixture_percept_kind selfsim_plugin_fixture_same_percept_kind
+  selfsim_plugin_fixture_kind_named_like_type selfsim_plugin_example)

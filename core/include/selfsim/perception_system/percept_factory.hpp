@@ -1,8 +1,9 @@
 // PerceptFactory: builders of percepts keyed by kind ("colour", "visual"...), so a tree
 // can be built from a file (BehaviorTree.CPP's factory, for percepts). A value: each
-// tree component owns one; with_standard_kinds() has the kinds of percepts.hpp, and a
-// plugin may add its own kinds (a class with virtual functions: define it in the core,
-// or keep it inside the plugin that builds the tree).
+// tree component owns one. with_standard_kinds() has the kinds of percepts.hpp;
+// with_registered_kinds(registry) adds every kind plugins registered
+// (registrar.add_percept_kind("percept.KIND", ...), written `kind: KIND` in a tree), each
+// percept they build keeping its plugin's library loaded.
 #pragma once
 
 #include <functional>
@@ -12,6 +13,10 @@
 #include <vector>
 
 #include "selfsim/perception_system/percept.hpp"
+
+namespace selfsim {
+class Registry;
+}
 
 namespace selfsim::perception_system {
 
@@ -27,6 +32,13 @@ class PerceptFactory {
 
   // The kinds of percepts.hpp.
   [[nodiscard]] static PerceptFactory with_standard_kinds();
+  // The standard kinds plus every percept kind in `registry` (`percept.KIND` as `KIND`).
+  // A plugin kind's builder and every percept it builds hold the plugin's library, so the
+  // factory and its trees may outlive the registry. A builder that throws something other
+  // than InputError, or builds nothing, fails as an InputError at the node.
+  [[nodiscard]] static PerceptFactory with_registered_kinds(const Registry& registry);
+  // Whether `kind` ("colour") is one of the standard kinds; a plugin may not register it.
+  [[nodiscard]] static bool is_standard_kind(const std::string& kind);
 
   // Throws selfsim::Error if the kind exists.
   void add(const std::string& kind, std::string summary, Builder build);

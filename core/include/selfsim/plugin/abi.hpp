@@ -13,7 +13,9 @@
 
 // Bump whenever PluginManifest, PluginRegistrar, Component or any type crossing the
 // plugin boundary changes layout or meaning.
-#define SELFSIM_PLUGIN_ABI_VERSION 1u
+//   2: PluginRegistrar collects percept kinds; TypeInfo gained factory_with_registry;
+//      PluginInfo lists percept_kinds.
+#define SELFSIM_PLUGIN_ABI_VERSION 2u
 #define SELFSIM_PLUGIN_ENTRY_SYMBOL "selfsim_plugin_entry"
 
 #if defined(__clang__)

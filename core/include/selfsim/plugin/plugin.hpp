@@ -9,8 +9,16 @@
 //                         {selfsim::ParamSpec::Double("hz", 1.0, "Frequency").range(0, 100)});
 //   }
 //
-// The body runs when the plugin is loaded. If it throws, or registers a type name that
-// already exists, nothing it registered is kept.
+// A plugin may also add percept kinds to every percept tree (`kind: pressure` in a tree
+// file; see plugins/perception/README.md):
+//
+//     registrar.add_percept_kind("percept.pressure", "pad pressure {full: newtons}",
+//                                [](const std::string& name, const selfsim::perception_system::PerceptParams& p) {
+//                                  return std::make_unique<Pressure>(name, p.number("full", 10.0));
+//                                });
+//
+// The body runs when the plugin is loaded. If it throws, or registers a type or percept
+// kind name that already exists, nothing it registered is kept.
 #pragma once
 
 #include "selfsim/component/component.hpp"
