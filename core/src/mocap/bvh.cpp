@@ -1,5 +1,6 @@
 #include "selfsim/mocap/bvh.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -251,46 +252,66 @@ BvhClip BvhClip::parse_header(std::string_view text, const std::string& source) 
 }
 
 BvhClip BvhClip::parse(std::string_view text, const std::string& source) {
+  // The hierarchy is read token by token; the frames, most of a file, line by line.
+  std::size_t header_end = text.size();
+  if (const auto at = text.find("Frame Time:"); at != std::string_view::npos) {
+    const auto eol = text.find('\n', at);
+    header_end = eol == std::string_view::npos ? text.size() : eol + 1;
+  }
   BvhClip clip;
   clip.source_ = source;
-  Tokens tokens(text, source);
+  Tokens tokens(text.substr(0, header_end), source);
   const std::size_t declared =
       parse_hierarchy_and_motion_header(tokens, clip, clip.joints_, clip.channel_count_, clip.frame_time_);
-  const auto& all = tokens.all();
-  std::size_t i = tokens.next_index();
-  const int header_line = i > 0 ? all[i - 1].line : 0;
+  if (const Token* extra = tokens.peek()) tokens.fail(*extra, "frame values must start on the line after 'Frame Time:'");
+  int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(header_end), '\n'));
   clip.values_.reserve(declared * clip.channel_count_);
+  std::vector<double> row;
+  row.reserve(clip.channel_count_);
+  std::string bad;
   std::size_t frames = 0;
-  while (i < all.size()) {
-    const int line = all[i].line;
-    if (line == header_line) tokens.fail(all[i], "frame values must start on the line after 'Frame Time:'");
-    std::size_t values_on_line = 0;
-    std::size_t j = i;
-    while (j < all.size() && all[j].line == line) ++j;
-    values_on_line = j - i;
+  int last_frame_line = line - 1;
+  for (std::size_t at = header_end; at < text.size(); ++line) {
+    const auto eol = text.find('\n', at);
+    const std::string_view current = text.substr(at, (eol == std::string_view::npos ? text.size() : eol) - at);
+    at = eol == std::string_view::npos ? text.size() : eol + 1;
+    const auto first = current.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos) continue;
+    const int column = static_cast<int>(first) + 1;
     if (frames >= declared) {
-      tokens.fail(all[i], "the file declares " + std::to_string(declared) + " frames but has more");
+      tokens.fail(line, column, "the file declares " + std::to_string(declared) + " frames but has more");
     }
-    if (values_on_line != clip.channel_count_) {
-      tokens.fail(all[i], "frame " + std::to_string(frames + 1) + " has " + std::to_string(values_on_line) +
-                              " values, but the hierarchy declares " + std::to_string(clip.channel_count_) +
-                              " channels");
-    }
-    for (std::size_t k = i; k < j; ++k) {
-      double v = 0;
-      if (!Tokens::parse_double(all[k].text, v)) {
-        tokens.fail(all[k], "frame " + std::to_string(frames + 1) + " has '" + std::string(all[k].text) +
-                                "', which is not a finite number");
+    const FrameCheck check = clip.read_frame(current, row, &bad);
+    if (check != FrameCheck::Ok) {
+      std::size_t count = 0;
+      for (std::size_t i = first; i < current.size();) {
+        const auto end_of_value = current.find_first_of(" \t\r", i);
+        ++count;
+        if (end_of_value == std::string_view::npos) break;
+        i = current.find_first_not_of(" \t\r", end_of_value);
+        if (i == std::string_view::npos) break;
       }
-      clip.values_.push_back(v);
+      if (count != clip.channel_count_) {
+        tokens.fail(line, column, "frame " + std::to_string(frames + 1) + " has " + std::to_string(count) +
+                                      " values, but the hierarchy declares " + std::to_string(clip.channel_count_) +
+                                      " channels");
+      }
+      std::size_t bad_at = first;
+      while (bad_at != std::string_view::npos) {  // the first whole value that is the bad one
+        const auto end_of_value = current.find_first_of(" \t\r", bad_at);
+        if (current.substr(bad_at, end_of_value - bad_at) == bad) break;
+        bad_at = end_of_value == std::string_view::npos ? end_of_value : current.find_first_not_of(" \t\r", end_of_value);
+      }
+      tokens.fail(line, bad_at == std::string_view::npos ? column : static_cast<int>(bad_at) + 1,
+                  "frame " + std::to_string(frames + 1) + " has '" + bad + "', which is not a finite number");
     }
+    clip.values_.insert(clip.values_.end(), row.begin(), row.end());
+    last_frame_line = line;
     ++frames;
-    i = j;
   }
   if (frames < declared) {
-    const int last_line = all.empty() ? 0 : all.back().line;
-    tokens.fail(last_line, 0, "the file declares " + std::to_string(declared) + " frames but has only " +
-                                  std::to_string(frames) + " (truncated?)");
+    tokens.fail(last_frame_line, 0, "the file declares " + std::to_string(declared) + " frames but has only " +
+                                        std::to_string(frames) + " (truncated?)");
   }
   return clip;
 }
@@ -378,8 +399,16 @@ std::size_t BvhClip::add_joint(std::string name, std::optional<std::size_t> pare
 }
 
 Eigen::Isometry3d BvhClip::local_transform(std::size_t frame_index, std::size_t joint_index) const {
+  return local_transform(frame(frame_index), joint_index);
+}
+
+Eigen::Isometry3d BvhClip::local_transform(std::span<const double> values, std::size_t joint_index) const {
   const BvhJoint& joint = joints_.at(joint_index);
-  const auto values = frame(frame_index);
+  if (values.size() != channel_count_) {
+    throw Error("a frame of " + std::to_string(values.size()) + " values was given for the skeleton of " +
+                (source_.empty() ? std::string("a clip") : source_) + ", which has " + std::to_string(channel_count_) +
+                " channels");
+  }
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   Eigen::Vector3d position = joint.offset;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -401,9 +430,13 @@ Eigen::Isometry3d BvhClip::local_transform(std::size_t frame_index, std::size_t 
 }
 
 std::vector<Eigen::Isometry3d> BvhClip::global_transforms(std::size_t frame_index) const {
+  return global_transforms(frame(frame_index));
+}
+
+std::vector<Eigen::Isometry3d> BvhClip::global_transforms(std::span<const double> values) const {
   std::vector<Eigen::Isometry3d> out(joints_.size());
   for (std::size_t j = 0; j < joints_.size(); ++j) {
-    const Eigen::Isometry3d local = local_transform(frame_index, j);
+    const Eigen::Isometry3d local = local_transform(values, j);
     out[j] = joints_[j].parent ? out[*joints_[j].parent] * local : local;
   }
   return out;
@@ -461,7 +494,10 @@ std::string BvhClip::to_text() const {
   out += "MOTION\nFrames: " + std::to_string(frame_count()) + "\nFrame Time: " + number_text(frame_time_) + "\n";
   for (std::size_t f = 0; f < frame_count(); ++f) {
     const auto values = frame(f);
-    for (std::size_t k = 0; k < values.size(); ++k) out += (k ? " " : "") + number_text(values[k]);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (k) out += ' ';
+      out += number_text(values[k]);
+    }
     out += "\n";
   }
   return out;

@@ -112,7 +112,7 @@ void Scheduler::run_tick() {
   bus_.begin_tick(index);
   for (auto& c : components_) {
     if (c.failed) continue;
-    TickContext context(t, dt_, index, events_, c.name);
+    TickContext context(t, dt_, index, events_, c.name, &stop_requested_);
     const auto begin = SteadyClock::now();
     try {
       c.component->tick(context);

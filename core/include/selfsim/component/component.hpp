@@ -8,6 +8,7 @@
 // hold_last_safe_pose(), which the scheduler calls when anything on that path fails.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -69,9 +70,11 @@ class Setup {
 class TickContext {
  public:
   // `source` (the component's name) must outlive the context, so a temporary is refused.
-  TickContext(double t, double dt, std::uint64_t index, EventSink& events, const std::string& source)
-      : t_(t), dt_(dt), index_(index), events_(events), source_(source) {}
-  TickContext(double, double, std::uint64_t, EventSink&, std::string&&) = delete;
+  // `stop` (the scheduler's stop flag) receives request_stop(); none: the request is ignored.
+  TickContext(double t, double dt, std::uint64_t index, EventSink& events, const std::string& source,
+              std::atomic<bool>* stop = nullptr)
+      : t_(t), dt_(dt), index_(index), events_(events), source_(source), stop_(stop) {}
+  TickContext(double, double, std::uint64_t, EventSink&, std::string&&, std::atomic<bool>* = nullptr) = delete;
 
   [[nodiscard]] double t() const { return t_; }    // seconds since the run started (its clock)
   [[nodiscard]] double dt() const { return dt_; }  // seconds per tick
@@ -81,6 +84,12 @@ class TickContext {
   void emit(const std::string& type, nlohmann::json payload = nlohmann::json::object()) {
     events_.publish(Event{t_, type, source_, std::move(payload)});
   }
+  // Ends the run after this tick (a scripted scenario that is over, for example), with a
+  // `run_stop_requested` event naming this component and the reason.
+  void request_stop(const std::string& reason) {
+    emit("run_stop_requested", {{"reason", reason}});
+    if (stop_ != nullptr) stop_->store(true, std::memory_order_relaxed);
+  }
 
  private:
   double t_;
@@ -88,6 +97,7 @@ class TickContext {
   std::uint64_t index_;
   EventSink& events_;
   const std::string& source_;
+  std::atomic<bool>* stop_;
 };
 
 class Component {

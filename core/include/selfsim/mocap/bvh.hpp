@@ -86,6 +86,10 @@ class BvhClip {
   [[nodiscard]] Eigen::Isometry3d local_transform(std::size_t frame, std::size_t joint) const;
   // Every joint's transform in the file's world frame for one frame.
   [[nodiscard]] std::vector<Eigen::Isometry3d> global_transforms(std::size_t frame) const;
+  // The same for a frame's values given directly (channel_count() of them), e.g. a live
+  // reading that is not in the clip.
+  [[nodiscard]] Eigen::Isometry3d local_transform(std::span<const double> values, std::size_t joint) const;
+  [[nodiscard]] std::vector<Eigen::Isometry3d> global_transforms(std::span<const double> values) const;
   // Axis-aligned bounds of the first root joint's position over all frames.
   [[nodiscard]] std::pair<Eigen::Vector3d, Eigen::Vector3d> root_path_bounds() const;
 

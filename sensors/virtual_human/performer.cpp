@@ -1,0 +1,390 @@
+#include "performer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "selfsim/config/yaml_reader.hpp"
+#include "selfsim/util/nearest.hpp"
+
+namespace selfsim::virtual_human {
+namespace {
+
+double minimum_jerk(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  return tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+}
+
+HandPose blend(const HandPose& a, const HandPose& b, double s) {
+  HandPose h;
+  h.palm = a.palm + (b.palm - a.palm) * s;
+  const Eigen::Quaterniond qa(a.axes), qb(b.axes);
+  h.axes = qa.slerp(s, qb).toRotationMatrix();
+  return h;
+}
+
+const Eigen::Vector3d kUp(0, 0, 1);
+const Eigen::Vector3d kTowardRobot(-1, 0, 0);
+
+}  // namespace
+
+Performer::Performer(const Body& body, Scenario scenario, PerformerOptions options,
+                     std::map<std::string, ObjectTarget> objects, std::vector<std::string> robot_joints,
+                     std::uint64_t seed)
+    : body_(body),
+      scenario_(std::move(scenario)),
+      options_(std::move(options)),
+      objects_(std::move(objects)),
+      robot_joints_(std::move(robot_joints)),
+      random_(seed),
+      face_(options_.face, seed ^ 0x9e3779b97f4a7c15ULL) {
+  if (!(options_.pause_min >= 0 && options_.pause_max >= options_.pause_min)) {
+    throw Error("the virtual human's pauses: pause_min must be at least 0 and pause_max at least pause_min");
+  }
+  rest_ = HandPose::facing(options_.rest_palm, kTowardRobot, kUp);
+  auto rest = body_.reach(rest_, body_.neutral());
+  if (!rest) {
+    throw Error("the virtual human's rest_palm is out of its reach (" +
+                format_number(body_.distance_from_shoulder(options_.rest_palm)) + " m from its shoulder, arm " +
+                format_number(body_.arm_length()) + " m): move it closer to stand_at");
+  }
+  rest_values_ = *rest;
+  values_ = rest_values_;
+  velocity_.assign(values_.size(), 0.0);
+  segments_ = body_.segments(values_);
+  truth_.hand = segments_.right_hand.palm;
+
+  if (scenario_.needs_robot() && !robot_joints_.empty()) {
+    for (const auto& link : options_.imitation) {
+      const auto joint = std::find(robot_joints_.begin(), robot_joints_.end(), link.robot_joint);
+      if (joint == robot_joints_.end()) {
+        std::string sentence = "the virtual human's imitation names the robot joint '" + link.robot_joint +
+                               "', which the robot model does not have";
+        if (auto near = nearest_name(link.robot_joint, robot_joints_)) sentence += " (did you mean '" + *near + "'?)";
+        throw Error(sentence);
+      }
+      const auto channel = body_.channel(link.channel);
+      if (!channel) {
+        std::string sentence = "the virtual human's imitation names the body channel '" + link.channel +
+                               "', which its skeleton does not have";
+        if (auto near = nearest_name(link.channel, body_.channel_names())) sentence += " (did you mean '" + *near + "'?)";
+        throw Error(sentence);
+      }
+      links_.emplace_back(static_cast<std::size_t>(joint - robot_joints_.begin()), *channel);
+    }
+  }
+  check_reach();
+}
+
+double Performer::vary(double seconds) {
+  return seconds * std::clamp(1.0 + options_.timing_spread * normal_(random_), 0.75, 1.3);
+}
+
+double Performer::fitts(double distance) { return vary(0.20 + 0.11 * std::log2(1.0 + distance / 0.015)); }
+
+double Performer::pause() {
+  return std::uniform_real_distribution<double>(options_.pause_min, options_.pause_max)(random_);
+}
+
+Eigen::Vector3d Performer::upright_shoulder() const {
+  const BodyProportions& p = body_.proportions();
+  return {p.stand_at.x(), p.stand_at.y() + p.shoulder_half_width, p.hip_height + p.torso};
+}
+
+HandPose Performer::press_pose(const Eigen::Vector3d& contact, double depth) const {
+  const BodyProportions& p = body_.proportions();
+  Eigen::Vector3d heading = contact - upright_shoulder();
+  heading.z() = 0.0;
+  heading = heading.norm() > 1e-6 ? heading.normalized() : kTowardRobot;
+  // The fingers' pads, 4 cm behind the fingertips, push on the contact point.
+  Eigen::Vector3d palm = contact - heading * (p.hand / 2 - 0.04);
+  palm.z() = contact.z() - depth + p.hand_thickness / 2;
+  return HandPose::facing(palm, heading, kUp);
+}
+
+double Performer::add_move(double t, const HandPose& to, double duration) {
+  const HandPose from = keys_.empty() ? segments_.right_hand : keys_.back().to;
+  keys_.push_back(Key{t, t + duration, from, to});
+  return t + duration;
+}
+
+double Performer::add_hold(double t, double duration) {
+  const HandPose here = keys_.empty() ? segments_.right_hand : keys_.back().to;
+  return add_move(t, here, duration);
+}
+
+HandPose Performer::hand_at(double t) const {
+  if (keys_.empty()) return segments_.right_hand;
+  if (t <= keys_.front().t0) return keys_.front().from;
+  for (const auto& k : keys_) {
+    if (t < k.t1) return blend(k.from, k.to, minimum_jerk((t - k.t0) / (k.t1 - k.t0)));
+  }
+  return keys_.back().to;
+}
+
+void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vector3d& top, bool on_object) {
+  Eigen::Vector3d contact = top;
+  if (on_object) {
+    contact.x() += options_.aim_spread * normal_(random_);
+    contact.y() += options_.aim_spread * normal_(random_);
+  }
+  const bool slip = step.slip > 0.0;
+  const double depth = !on_object ? 0.0 : slip ? options_.slip_depth : options_.press_depth;
+  const HandPose pressed = press_pose(contact, depth);
+  HandPose hover = pressed;
+  hover.palm.z() += options_.hover * std::clamp(1.0 + 0.1 * normal_(random_), 0.8, 1.2);
+
+  const double t0 = t + pause();
+  double at = add_hold(t, t0 - t);
+  at = add_move(at, hover, fitts((hover.palm - segments_.right_hand.palm).norm()));
+  at = add_move(at, pressed, vary(0.35));
+  contact_start_ = at;
+  at = add_hold(at, step.hold > 0 ? step.hold : vary(0.2));
+  HandPose lifted = pressed;
+  if (slip) {
+    HandPose slid = pressed;
+    slid.palm += pressed.axes.col(0) * step.slip;  // slides off the cap's far edge
+    at = add_move(at, slid, vary(0.2 + 2.0 * step.slip));
+    lifted = slid;
+  }
+  contact_end_ = at;
+  lifted.palm.z() = hover.palm.z();
+  at = add_move(at, lifted, vary(0.3));
+  at = add_move(at, rest_, fitts((rest_.palm - lifted.palm).norm()));
+  truth_.motion_start = t0;
+  truth_.motion_end = at;
+  truth_.slipped = slip;
+  step_end_ = at + pause();
+}
+
+void Performer::plan_wave(double t, const ScenarioStep& step) {
+  const Eigen::Vector3d shoulder = upright_shoulder();
+  const Eigen::Vector3d centre = shoulder + Eigen::Vector3d(-0.20, 0.12, 0.20);
+  const Eigen::Vector3d toward_person(1, 0, 0);
+  const auto wave_pose = [&](double side) {
+    return HandPose::facing(centre + Eigen::Vector3d(0, 0.07 * side, 0), Eigen::Vector3d(0, 0.25 * side, 1),
+                            toward_person);
+  };
+  const double t0 = t + pause();
+  double at = add_hold(t, t0 - t);
+  at = add_move(at, wave_pose(0), fitts((centre - segments_.right_hand.palm).norm()));
+  for (int c = 0; c < step.cycles; ++c) {
+    at = add_move(at, wave_pose(1), vary(0.3));
+    at = add_move(at, wave_pose(-1), vary(0.3));
+  }
+  at = add_move(at, wave_pose(0), vary(0.2));
+  at = add_move(at, rest_, fitts((centre - rest_.palm).norm()));
+  truth_.motion_start = t0;
+  truth_.motion_end = at;
+  step_end_ = at + pause();
+}
+
+void Performer::plan_point(double t, const ScenarioStep& step) {
+  const BodyProportions& p = body_.proportions();
+  const Eigen::Vector3d shoulder = upright_shoulder();
+  const Eigen::Vector3d top = objects_.at(step.object).top;
+  const Eigen::Vector3d direction = (top - shoulder).normalized();
+  const HandPose aim = HandPose::facing(shoulder + direction * (0.8 * body_.arm_length() + p.hand / 2), direction, kUp);
+  const double t0 = t + pause();
+  double at = add_hold(t, t0 - t);
+  at = add_move(at, aim, fitts((aim.palm - segments_.right_hand.palm).norm()));
+  at = add_hold(at, step.hold > 0 ? step.hold : vary(1.0));
+  at = add_move(at, rest_, fitts((aim.palm - rest_.palm).norm()));
+  truth_.motion_start = t0;
+  truth_.motion_end = at;
+  step_end_ = at + pause();
+}
+
+void Performer::check_reach() const {
+  std::vector<std::string> problems;
+  const BodyProportions& p = body_.proportions();
+  for (const auto& step : scenario_.steps) {
+    std::optional<HandPose> target;
+    std::string what;
+    if (step.kind == StepKind::Press && objects_.count(step.object)) {
+      target = press_pose(objects_.at(step.object).top, options_.press_depth);
+      what = "press on '" + step.object + "'";
+    } else if (step.kind == StepKind::PressAir) {
+      target = press_pose(step.point, 0.0);
+      what = "press_air at [" + format_number(step.point.x()) + ", " + format_number(step.point.y()) + ", " +
+             format_number(step.point.z()) + "]";
+    }
+    if (!target || body_.reach(*target, rest_values_)) continue;
+    problems.push_back(step.where.str() + ": " + what + " is out of the virtual human's reach: its hand would be " +
+                       format_number(body_.distance_from_shoulder(target->palm)) + " m from the upright shoulder, " +
+                       "with an arm of " + format_number(body_.arm_length()) + " m and the torso bent at most " +
+                       format_number(p.max_lean_deg) + " degrees (move the person closer with stand_at)");
+  }
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& s : problems) all += (all.empty() ? "" : "\n") + s;
+    throw InputError(SourceLocation{scenario_.file, 0, 0}, all);
+  }
+}
+
+void Performer::begin_step(double t) {
+  if (motion_open_) {
+    events_.push_back({"human_motion_ended",
+                       {{"step", truth_.step}, {"motion", truth_.motion}, {"object", truth_.object},
+                        {"slipped", truth_.slipped}}});
+    motion_open_ = false;
+  }
+  if (face_shown_) {
+    face_.set_expression("neutral", 1.0, t, 0.4);
+    face_shown_ = false;
+  }
+  segments_ = body_.segments(values_);
+  keys_.clear();
+  imitating_ = false;
+  contact_start_ = contact_end_ = -1;
+  truth_.slipped = false;
+  truth_.expression.clear();
+  truth_.imitated_zones.clear();
+  truth_.distraction = false;
+  truth_.object.clear();
+  if (next_step_ == scenario_.steps.size()) {
+    ++repetition_;
+    next_step_ = 0;
+    if (repetition_ >= scenario_.repeat) {
+      truth_.finished = true;
+      truth_.motion = "rest";
+      truth_.step = -1;
+      truth_.moving = false;
+      step_end_ = std::numeric_limits<double>::infinity();
+      events_.push_back({"human_scenario_finished", {{"repetitions", repetition_}}});
+      return;
+    }
+  }
+  const ScenarioStep& step = scenario_.steps[next_step_];
+  truth_.step = static_cast<int>(next_step_);
+  truth_.repetition = repetition_;
+  truth_.motion = to_string(step.kind);
+  truth_.object = step.object;
+  ++next_step_;
+  truth_.motion_start = t;
+  switch (step.kind) {
+    case StepKind::Press: plan_press(t, step, objects_.at(step.object).top, true); break;
+    case StepKind::PressAir: plan_press(t, step, step.point, false); break;
+    case StepKind::Wave: plan_wave(t, step); break;
+    case StepKind::Point: plan_point(t, step); break;
+    case StepKind::Pause:
+      step_end_ = add_hold(t, step.seconds);
+      truth_.motion_end = step_end_;
+      break;
+    case StepKind::Face:
+      face_.set_expression(step.expression, step.intensity, t, 0.4);
+      face_shown_ = true;
+      truth_.expression = step.expression;
+      step_end_ = add_hold(t, step.seconds);
+      truth_.motion_end = step_end_;
+      break;
+    case StepKind::Imitate:
+      imitating_ = true;
+      imitate_delay_ = step.delay;
+      distraction_rate_ = step.distraction_rate;
+      distraction_start_ = distraction_end_ = -1;
+      std::fill(velocity_.begin(), velocity_.end(), 0.0);
+      step_end_ = t + step.seconds;
+      truth_.motion_end = step_end_;
+      break;
+  }
+  motion_open_ = true;
+  events_.push_back({"human_motion_started",
+                     {{"step", truth_.step}, {"motion", truth_.motion}, {"object", truth_.object},
+                      {"start", truth_.motion_start}, {"planned_end", truth_.motion_end}}});
+}
+
+void Performer::imitate(double t) {
+  const double dt = std::max(0.0, t - last_t_);
+  std::vector<double> target = rest_values_;
+  truth_.imitated_zones.clear();
+  const double seen_at = t - imitate_delay_;
+  const Eigen::VectorXd* delayed = nullptr;
+  for (const auto& [when, q] : robot_history_) {
+    if (when <= seen_at) delayed = &q;
+  }
+  if (delayed != nullptr && !links_.empty()) {
+    std::vector<std::string> shown;
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      const std::string& zone = options_.imitation[l].zone;
+      if (std::find(shown.begin(), shown.end(), zone) != shown.end()) continue;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& [when, q] : robot_history_) {
+        if (when < seen_at - options_.show_window || when > seen_at) continue;
+        lo = std::min(lo, q[static_cast<Eigen::Index>(links_[l].first)]);
+        hi = std::max(hi, q[static_cast<Eigen::Index>(links_[l].first)]);
+      }
+      if (hi - lo > options_.show_threshold) shown.push_back(zone);
+    }
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      const ImitationLink& link = options_.imitation[l];
+      if (std::find(shown.begin(), shown.end(), link.zone) == shown.end()) continue;
+      target[links_[l].second] = link.offset + link.gain * (*delayed)[static_cast<Eigen::Index>(links_[l].first)];
+    }
+    std::sort(shown.begin(), shown.end());
+    truth_.imitated_zones = shown;
+  }
+  // Now and then, while the robot is seen, a movement of a random zone that imitates nothing.
+  if (distraction_end_ < t && !links_.empty() && !robot_history_.empty() &&
+      std::uniform_real_distribution<double>(0.0, 1.0)(random_) < distraction_rate_ * dt) {
+    const std::string& zone = options_.imitation[std::uniform_int_distribution<std::size_t>(0, links_.size() - 1)(random_)].zone;
+    distraction_start_ = t;
+    distraction_end_ = t + std::uniform_real_distribution<double>(1.0, 1.6)(random_);
+    distraction_offsets_.assign(values_.size(), 0.0);
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      if (options_.imitation[l].zone == zone) distraction_offsets_[links_[l].second] = 20.0 * normal_(random_);
+    }
+  }
+  truth_.distraction = t >= distraction_start_ && t < distraction_end_;
+  if (truth_.distraction) {
+    const double bump = std::pow(std::sin(M_PI * (t - distraction_start_) / (distraction_end_ - distraction_start_)), 2);
+    for (std::size_t i = 0; i < target.size(); ++i) target[i] += distraction_offsets_[i] * bump;
+  }
+  // A person's tracking: a critically damped follow of the target (about a second to settle).
+  constexpr double kOmega = 2.0 * M_PI * 0.8;
+  for (std::size_t i = 0; i < values_.size(); ++i) {
+    const double a = kOmega * kOmega * (target[i] - values_[i]) - 2.0 * kOmega * velocity_[i];
+    velocity_[i] += a * dt;
+    values_[i] += velocity_[i] * dt;
+  }
+}
+
+void Performer::step(double t, const Eigen::VectorXd& robot) {
+  if (robot.size() > 0) {
+    robot_history_.emplace_back(t, robot);
+    const double keep = imitate_delay_ + options_.show_window + 1.0;
+    while (!robot_history_.empty() && robot_history_.front().first < t - keep) robot_history_.pop_front();
+  }
+  if (!started_) {
+    started_ = true;
+    last_t_ = t;
+    begin_step(t);
+  }
+  while (!truth_.finished && t >= step_end_) begin_step(t);
+  if (imitating_) {
+    imitate(t);
+  } else if (auto v = body_.reach(hand_at(t), values_)) {
+    values_ = std::move(*v);
+  }
+  last_t_ = t;
+  segments_ = body_.segments(values_);
+  truth_.t = t;
+  truth_.moving = truth_.motion != "pause" && truth_.motion != "face" && !truth_.finished &&
+                  t >= truth_.motion_start && t < truth_.motion_end;
+  truth_.contact = contact_start_ >= 0 && t >= contact_start_ && t < contact_end_;
+  truth_.hand = segments_.right_hand.palm;
+}
+
+mocap::FaceFrame Performer::face(double t, const std::string& source) {
+  const Eigen::Vector3d rel = segments_.head - options_.eye;
+  const double depth = std::max(0.1, rel.x());
+  HeadInImage head;
+  head.translation = Eigen::Vector2d(options_.image_width / 2 - options_.focal_px * rel.y() / depth,
+                                     options_.image_height / 2 - options_.focal_px * rel.z() / depth);
+  head.scale = 1.0 / depth;
+  const Eigen::Vector3d up = segments_.head_axes.col(1);
+  head.roll = std::atan2(up.y(), up.z());
+  return face_.frame(t, head, source);
+}
+
+}  // namespace selfsim::virtual_human

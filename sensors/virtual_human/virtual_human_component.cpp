@@ -1,0 +1,348 @@
+// sensor.virtual_human: a simulated person across the table (stage sense). Every tick it
+// plays its scenario (performer.hpp), moves its hand, forearm and upper arm in the
+// virtual world (so its presses really press), and publishes what a motion-capture suit
+// and a face tracker would report of it: a MocapFrame of the suit's distorted, noisy
+// readings and a FaceFrame of facial feature points. The script's ground truth goes on a
+// channel of its own for tests and benchmarks. With `record_bvh` it writes the suit's
+// readings to a BVH file when the run stops (what `selfsim bvh export` does).
+#include <filesystem>
+#include <fstream>
+
+#include "performer.hpp"
+#include "suit.hpp"
+#include "selfsim/config/yaml_reader.hpp"
+#include "selfsim/mocap/mocap_frame.hpp"
+#include "selfsim/plugin/plugin.hpp"
+#include "selfsim/robot/joint_state.hpp"
+#include "selfsim/robot/model_cache.hpp"
+#include "selfsim/world/virtual_world.hpp"
+
+namespace {
+
+namespace vh = selfsim::virtual_human;
+using selfsim::ComponentArgs;
+using selfsim::Error;
+using selfsim::ParamSpec;
+using nlohmann::json;
+
+// Reads the keys of a JSON object parameter into named doubles, refusing unknown keys.
+class JsonFields {
+ public:
+  JsonFields(const json& j, std::string what) : j_(j), what_(std::move(what)) {
+    if (!j_.is_object()) throw Error(what_ + " must be a mapping (key: value)");
+  }
+  void number(const std::string& key, double& out) {
+    known_.push_back(key);
+    if (!j_.contains(key)) return;
+    if (!j_[key].is_number() || !std::isfinite(j_[key].get<double>())) {
+      throw Error("'" + key + "' of " + what_ + " must be a finite number");
+    }
+    out = j_[key].get<double>();
+  }
+  void pair(const std::string& key, double& x, double& y) {
+    known_.push_back(key);
+    if (!j_.contains(key)) return;
+    const json& v = j_[key];
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+      throw Error("'" + key + "' of " + what_ + " must be two numbers [x, y]");
+    }
+    x = v[0].get<double>();
+    y = v[1].get<double>();
+  }
+  void done() const {
+    for (const auto& [key, value] : j_.items()) {
+      if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+      std::string sentence = "unknown key '" + key + "' in " + what_;
+      if (auto near = selfsim::nearest_name(key, known_)) sentence += " (did you mean '" + *near + "'?)";
+      throw Error(sentence);
+    }
+  }
+
+ private:
+  const json& j_;
+  std::string what_;
+  std::vector<std::string> known_;
+};
+
+vh::BodyProportions body_from(const json& j, const std::string& component) {
+  vh::BodyProportions p;
+  JsonFields f(j, "the 'body' of sensor.virtual_human '" + component + "'");
+  f.pair("stand_at", p.stand_at.x(), p.stand_at.y());
+  f.number("hip_height", p.hip_height);
+  f.number("torso", p.torso);
+  f.number("shoulder_half_width", p.shoulder_half_width);
+  f.number("neck", p.neck);
+  f.number("upper_arm", p.upper_arm);
+  f.number("forearm", p.forearm);
+  f.number("hand", p.hand);
+  f.number("hand_thickness", p.hand_thickness);
+  f.number("max_lean_deg", p.max_lean_deg);
+  f.done();
+  return p;
+}
+
+vh::SuitOptions suit_from(const json& j, const std::string& component) {
+  vh::SuitOptions s;
+  JsonFields f(j, "the 'suit' of sensor.virtual_human '" + component + "'");
+  double seed = static_cast<double>(s.suit_seed);
+  f.number("offset_deg", s.offset_deg);
+  f.number("gain_spread", s.gain_spread);
+  f.number("bend", s.bend);
+  f.number("offset_m", s.offset_m);
+  f.number("noise_deg", s.noise_deg);
+  f.number("noise_m", s.noise_m);
+  f.number("seed", seed);
+  f.done();
+  if (seed < 0) throw Error("the suit 'seed' of sensor.virtual_human '" + component + "' must be at least 0");
+  s.suit_seed = static_cast<std::uint64_t>(seed);
+  return s;
+}
+
+// Leo's joints the person can imitate, each with the body channel that does the same.
+json default_imitation() {
+  constexpr double d = 57.29577951308232;
+  const auto link = [](const char* robot, const char* channel, double gain, const char* zone) {
+    return json{{"robot", robot}, {"channel", channel}, {"gain", gain}, {"zone", zone}};
+  };
+  json list = json::array();
+  for (const char* side : {"right", "left"}) {
+    const std::string s = side;
+    const std::string zone = s + "_arm";
+    list.push_back(link((s + "_shoulder_pitch").c_str(), (s + "_shoulder.Xrotation").c_str(), -d, zone.c_str()));
+    list.push_back(link((s + "_shoulder_roll").c_str(), (s + "_shoulder.Zrotation").c_str(), s == "right" ? -d : d, zone.c_str()));
+    list.push_back(link((s + "_shoulder_yaw").c_str(), (s + "_shoulder.Yrotation").c_str(), d, zone.c_str()));
+    list.push_back(link((s + "_elbow").c_str(), (s + "_elbow.Xrotation").c_str(), -d, zone.c_str()));
+    list.push_back(link((s + "_wrist_roll").c_str(), (s + "_wrist.Yrotation").c_str(), d, zone.c_str()));
+    list.push_back(link((s + "_wrist_pitch").c_str(), (s + "_wrist.Xrotation").c_str(), d, zone.c_str()));
+  }
+  list.push_back(link("torso_pitch", "hips.Xrotation", d, "torso"));
+  list.push_back(link("torso_yaw", "hips.Yrotation", d, "torso"));
+  list.push_back(link("neck_pitch", "neck.Xrotation", d, "head"));
+  list.push_back(link("neck_yaw", "neck.Yrotation", d, "head"));
+  list.push_back(link("neck_roll", "neck.Zrotation", d, "head"));
+  return list;
+}
+
+std::vector<vh::ImitationLink> imitation_from(const json& j, const std::string& component) {
+  const std::string what = "the 'imitation' of sensor.virtual_human '" + component + "'";
+  if (!j.is_array()) throw Error(what + " must be a list of {robot: JOINT, channel: CHANNEL, gain: G, zone: ZONE}");
+  std::vector<vh::ImitationLink> links;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const json& e = j[i];
+    const std::string item = "entry " + std::to_string(i + 1) + " of " + what;
+    if (!e.is_object() || !e.contains("robot") || !e.contains("channel") || !e["robot"].is_string() ||
+        !e["channel"].is_string()) {
+      throw Error(item + " needs 'robot' (a joint of the robot) and 'channel' (a body channel)");
+    }
+    vh::ImitationLink link;
+    link.robot_joint = e["robot"].get<std::string>();
+    link.channel = e["channel"].get<std::string>();
+    link.zone = e.value("zone", std::string("body"));
+    if (e.contains("gain") && !e["gain"].is_number()) throw Error(item + ": 'gain' must be a number");
+    if (e.contains("offset") && !e["offset"].is_number()) throw Error(item + ": 'offset' must be a number");
+    link.gain = e.value("gain", link.gain);
+    link.offset = e.value("offset", 0.0);
+    for (const auto& [key, value] : e.items()) {
+      if (key != "robot" && key != "channel" && key != "gain" && key != "offset" && key != "zone") {
+        throw Error(item + " has an unknown key '" + key + "' (robot, channel, gain, offset, zone)");
+      }
+    }
+    links.push_back(link);
+  }
+  return links;
+}
+
+// The suit's skeleton in centimetres, the unit most BVH readers expect.
+selfsim::mocap::BvhClip recording_skeleton(const vh::Body& body, double frame_time) {
+  selfsim::mocap::BvhClip clip;
+  for (const auto& j : body.skeleton().joints()) {
+    std::optional<Eigen::Vector3d> end = j.end_site ? std::optional<Eigen::Vector3d>(*j.end_site * 100.0) : std::nullopt;
+    clip.add_joint(j.name, j.parent, j.offset * 100.0, j.channels, end);
+  }
+  clip.set_frame_time(frame_time);
+  return clip;
+}
+
+class VirtualHuman final : public selfsim::Component {
+ public:
+  explicit VirtualHuman(const ComponentArgs& args)
+      : name_(args.name),
+        robot_ref_(args.robot),
+        seed_(args.seed),
+        world_name_(args.params.get_string("world")),
+        channel_(args.params.get_string("channel")),
+        face_channel_(args.params.get_string("face_channel")),
+        truth_channel_(args.params.get_string("truth_channel")),
+        robot_state_channel_(args.params.get_string("robot_state")),
+        rate_divisor_(static_cast<std::uint64_t>(args.params.get_int("rate_divisor"))),
+        face_divisor_(static_cast<std::uint64_t>(args.params.get_int("face_rate_divisor"))),
+        record_path_(args.params.get_string("record_bvh")),
+        stop_at_end_(args.params.get_bool("stop_at_end")),
+        scenario_(vh::Scenario::load(args.params.get_string("scenario"))),
+        body_(body_from(args.params.get_json("body"), args.name)),
+        suit_(body_.channel_names(), suit_from(args.params.get_json("suit"), args.name), args.seed) {
+    options_.rest_palm = args.params.get_vec3("rest_palm");
+    options_.timing_spread = args.params.get_double("timing_spread");
+    options_.imitation = imitation_from(args.params.get_json("imitation"), args.name);
+    options_.face.point_noise_px = args.params.get_double("face_noise_px");
+    channels_ = std::make_shared<const std::vector<std::string>>(body_.channel_names());
+  }
+
+  void configure(selfsim::Setup& setup) override {
+    services_ = &setup.services();
+    mocap_out_ = setup.produce<selfsim::mocap::MocapFrame>(channel_);
+    face_out_ = setup.produce<selfsim::mocap::FaceFrame>(face_channel_);
+    truth_out_ = setup.produce<selfsim::world::HumanTruth>(truth_channel_);
+    needs_robot_ = scenario_.needs_robot();
+    if (needs_robot_) {
+      if (robot_state_channel_.empty()) {
+        throw Error("sensor.virtual_human '" + name_ + "': its scenario " + scenario_.file +
+                    " imitates the robot, so it needs 'robot_state' (the robot's JointState channel)");
+      }
+      robot_in_ = setup.consume<selfsim::robot::JointState>(robot_state_channel_);
+      robot_joints_ = setup.services().get<selfsim::robot::RobotModelCache>()->load(robot_ref_, name_)->dof_names();
+    }
+  }
+
+  void start() override {
+    std::map<std::string, vh::ObjectTarget> objects;
+    if (!world_name_.empty()) {
+      world_ = services_->find<selfsim::world::VirtualWorld>(world_name_);
+      if (!world_) {
+        throw Error("sensor.virtual_human '" + name_ + "': no world.virtual component named '" + world_name_ +
+                    "' in this run (add one, or set 'world' to \"\" for a person with nothing to touch)");
+      }
+      for (const auto& b : world_->state().buttons) objects[b.id] = vh::ObjectTarget{b.top, b.radius};
+      for (const auto& part : world_->human_parts()) {
+        if (part == "hand" || part == "forearm" || part == "upper_arm") parts_.push_back(part);
+      }
+    }
+    std::vector<std::string> object_names;
+    for (const auto& [id, o] : objects) object_names.push_back(id);
+    scenario_.check_names(object_names, vh::FaceModel::expressions());
+    performer_.emplace(body_, scenario_, options_, objects, robot_joints_, seed_);
+  }
+
+  void tick(selfsim::TickContext& tick) override {
+    Eigen::VectorXd robot;
+    if (needs_robot_) {
+      if (const auto* state = robot_in_.latest(); state != nullptr) robot = state->positions;
+    }
+    performer_->step(tick.t(), robot);
+    for (auto& e : performer_->take_events()) tick.emit(e.type, std::move(e.payload));
+    if (world_) place_in_world();
+
+    if (tick.index() % rate_divisor_ == 0) {
+      suit_.read(performer_->values(), reading_);
+      if (std::all_of(reading_.begin(), reading_.end(), [](double v) { return std::isfinite(v); })) {
+        selfsim::mocap::MocapFrame frame{tick.t(), name_, channels_, reading_};
+        if (record_) record_->add_frame(frame.values);
+        mocap_out_.post(frame);
+        mocap_out_.publish(std::move(frame));
+      } else {
+        ++dropped_;
+        tick.emit("mocap_dropped", {{"reason", "non-finite reading"}, {"total", dropped_}});
+      }
+    }
+    if (tick.index() % face_divisor_ == 0) {
+      auto face = performer_->face(tick.t(), name_);
+      face_out_.post(face);
+      face_out_.publish(std::move(face));
+    }
+    auto truth = performer_->truth();
+    truth.source = name_;
+    truth_out_.publish(std::move(truth));
+    if (stop_at_end_ && performer_->finished() && !stop_requested_) {
+      stop_requested_ = true;
+      tick.request_stop("the scenario " + std::filesystem::path(scenario_.file).filename().string() + " is over");
+    }
+    if (!record_path_.empty() && !record_) record_.emplace(recording_skeleton(body_, tick.dt() * rate_divisor_));
+  }
+
+  void stop() override {
+    if (!record_ || record_path_.empty()) return;
+    std::ofstream out(record_path_);
+    if (!out) throw Error("sensor.virtual_human '" + name_ + "': cannot write the recording '" + record_path_ + "'");
+    out << record_->to_text();
+    if (!out) throw Error("sensor.virtual_human '" + name_ + "': writing the recording '" + record_path_ + "' failed");
+  }
+
+ private:
+  void place_in_world() {
+    const vh::Segments& s = performer_->segments();
+    const auto cylinder = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b - a).toRotationMatrix();
+      pose.translation() = (a + b) / 2;
+      return pose;
+    };
+    for (const auto& part : parts_) {
+      if (part == "hand") {
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = s.right_hand.axes;
+        pose.translation() = s.right_hand.palm;
+        world_->set_human_part(part, pose);
+      } else if (part == "forearm") {
+        world_->set_human_part(part, cylinder(s.right_elbow, s.right_wrist));
+      } else {
+        world_->set_human_part(part, cylinder(s.right_shoulder, s.right_elbow));
+      }
+    }
+  }
+
+  std::string name_;
+  selfsim::RobotModelRef robot_ref_;
+  std::uint64_t seed_;
+  std::string world_name_, channel_, face_channel_, truth_channel_, robot_state_channel_;
+  std::uint64_t rate_divisor_, face_divisor_;
+  std::string record_path_;
+  bool stop_at_end_;
+  vh::Scenario scenario_;
+  vh::Body body_;
+  vh::Suit suit_;
+  vh::PerformerOptions options_;
+  std::optional<vh::Performer> performer_;
+  std::shared_ptr<const std::vector<std::string>> channels_;
+  std::vector<std::string> robot_joints_;
+  std::vector<std::string> parts_;
+  std::vector<double> reading_;
+  std::uint64_t dropped_ = 0;
+  bool stop_requested_ = false;
+  bool needs_robot_ = false;
+  std::optional<selfsim::mocap::BvhClip> record_;
+  selfsim::Services* services_ = nullptr;
+  std::shared_ptr<selfsim::world::VirtualWorld> world_;
+  selfsim::Publisher<selfsim::mocap::MocapFrame> mocap_out_;
+  selfsim::Publisher<selfsim::mocap::FaceFrame> face_out_;
+  selfsim::Publisher<selfsim::world::HumanTruth> truth_out_;
+  selfsim::Subscriber<selfsim::robot::JointState> robot_in_;
+};
+
+}  // namespace
+
+SELFSIM_PLUGIN(virtual_human, "0.1.0") {
+  registrar.add<VirtualHuman>(
+      "sensor.virtual_human",
+      "A simulated person with its own body, a motion-capture suit and a face, playing a scenario in the virtual world",
+      {ParamSpec::Path("scenario", "", "The scenario YAML (configs/scenarios/README.md describes the format)").required(),
+       ParamSpec::String("world", "world", "The world.virtual component the person's hand and arm are in (\"\": none)"),
+       ParamSpec::String("channel", "mocap", "Channel of the suit's MocapFrame readings"),
+       ParamSpec::String("face_channel", "face", "Channel of the face tracker's FaceFrame readings"),
+       ParamSpec::String("truth_channel", "human.truth",
+                         "Channel of the script's HumanTruth (for tests and benchmarks, never the robot's systems)"),
+       ParamSpec::String("robot_state", "robot.joint_state", "The robot's JointState channel, for imitate steps"),
+       ParamSpec::Int("rate_divisor", 1, "Publish a suit reading every Nth tick").range(1, 1000),
+       ParamSpec::Int("face_rate_divisor", 3, "Publish a face reading every Nth tick").range(1, 1000),
+       ParamSpec::Json("body", json::object(),
+                       "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
+                       "forearm, hand, hand_thickness, max_lean_deg"),
+       ParamSpec::Json("suit", json::object(),
+                       "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, seed"),
+       ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11), "Where the hand rests, palm down (base frame, m)"),
+       ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions").range(0, 0.5),
+       ParamSpec::Double("face_noise_px", 0.3, "The face tracker's noise per point coordinate (px)").range(0, 50),
+       ParamSpec::Json("imitation", default_imitation(),
+                       "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
+       ParamSpec::Path("record_bvh", "", "Write the suit's readings to this BVH file (centimetres) when the run stops"),
+       ParamSpec::Bool("stop_at_end", false, "End the run when the scenario is over")});
+}
