@@ -224,6 +224,7 @@ class VirtualHuman final : public selfsim::Component {
   }
 
   void tick(selfsim::TickContext& tick) override {
+    if (!record_path_.empty() && !record_) record_.emplace(recording_skeleton(body_, tick.dt() * rate_divisor_));
     Eigen::VectorXd robot;
     if (needs_robot_) {
       if (const auto* state = robot_in_.latest(); state != nullptr) robot = state->positions;
@@ -256,7 +257,6 @@ class VirtualHuman final : public selfsim::Component {
       stop_requested_ = true;
       tick.request_stop("the scenario " + std::filesystem::path(scenario_.file).filename().string() + " is over");
     }
-    if (!record_path_.empty() && !record_) record_.emplace(recording_skeleton(body_, tick.dt() * rate_divisor_));
   }
 
   void stop() override {
