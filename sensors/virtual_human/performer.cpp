@@ -297,7 +297,7 @@ void Performer::begin_step(double t) {
 void Performer::imitate(double t) {
   const double dt = std::max(0.0, t - last_t_);
   std::vector<double> target = rest_values_;
-  truth_.imitated_zones.clear();
+  const std::vector<std::string> before = std::exchange(truth_.imitated_zones, {});
   const double seen_at = t - imitate_delay_;
   const Eigen::VectorXd* delayed = nullptr;
   for (const auto& [when, q] : robot_history_) {
@@ -324,6 +324,9 @@ void Performer::imitate(double t) {
     std::sort(shown.begin(), shown.end());
     truth_.imitated_zones = shown;
   }
+  if (truth_.imitated_zones != before) {
+    events_.push_back({"human_imitation_changed", {{"step", truth_.step}, {"zones", truth_.imitated_zones}}});
+  }
   // Now and then, while the robot is seen, a movement of a random zone that imitates nothing.
   if (distraction_end_ < t && !links_.empty() && !robot_history_.empty() &&
       std::uniform_real_distribution<double>(0.0, 1.0)(random_) < distraction_rate_ * dt) {
@@ -334,6 +337,7 @@ void Performer::imitate(double t) {
     for (std::size_t l = 0; l < links_.size(); ++l) {
       if (options_.imitation[l].zone == zone) distraction_offsets_[links_[l].second] = 20.0 * normal_(random_);
     }
+    events_.push_back({"human_distraction", {{"step", truth_.step}, {"zone", zone}, {"until", distraction_end_}}});
   }
   truth_.distraction = t >= distraction_start_ && t < distraction_end_;
   if (truth_.distraction) {
