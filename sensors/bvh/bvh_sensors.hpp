@@ -67,6 +67,7 @@ class BvhStreamSensor final : public Component {
     std::uint64_t non_numbers = 0;
     std::uint64_t connects = 0;
     std::uint64_t bad_headers = 0;
+    std::uint64_t overflowed = 0;  // frames dropped, oldest first, because the tick thread fell behind
   };
 
  private:

@@ -14,6 +14,9 @@ namespace selfsim::sensors {
 
 namespace {
 
+// Frames read but not yet published; beyond this the oldest are dropped and counted.
+constexpr std::size_t kMaxWaitingFrames = 1000;
+
 // Connects with a timeout; returns the socket or -1.
 int connect_to(const std::string& host, int port, int timeout_ms) {
   sockaddr_in address{};
@@ -181,7 +184,10 @@ void BvhStreamSensor::handle_line(std::string_view line, mocap::BvhClip& clip,
   mapping->apply(values, frame.values);
   counts_.frames++;
   arrived_.push_back(std::move(frame));
-  if (arrived_.size() > 1000) arrived_.pop_front();  // a consumer that stopped ticking: keep the newest
+  if (arrived_.size() > kMaxWaitingFrames) {  // the tick thread fell behind: keep the newest, say so
+    arrived_.pop_front();
+    counts_.overflowed++;
+  }
 }
 
 void BvhStreamSensor::tick(TickContext& tick) {
@@ -199,11 +205,13 @@ void BvhStreamSensor::tick(TickContext& tick) {
               {{"host", host_}, {"port", port_}});
   }
   if (counts.partial_lines != reported_.partial_lines || counts.wrong_value_counts != reported_.wrong_value_counts ||
-      counts.non_numbers != reported_.non_numbers || counts.bad_headers != reported_.bad_headers) {
+      counts.non_numbers != reported_.non_numbers || counts.bad_headers != reported_.bad_headers ||
+      counts.overflowed != reported_.overflowed) {
     tick.emit("mocap_stream_dropped", {{"partial_lines", counts.partial_lines},
                                        {"wrong_value_counts", counts.wrong_value_counts},
                                        {"non_numbers", counts.non_numbers},
-                                       {"bad_headers", counts.bad_headers}});
+                                       {"bad_headers", counts.bad_headers},
+                                       {"overflowed", counts.overflowed}});
   }
   reported_ = counts;
   if (!frames.empty()) {

@@ -218,7 +218,8 @@ void Performer::check_reach() const {
   if (!problems.empty()) {
     std::string all;
     for (const auto& s : problems) all += (all.empty() ? "" : "\n") + s;
-    throw InputError(SourceLocation{scenario_.file, 0, 0}, all);
+    throw InputError(SourceLocation{scenario_.file, 0, 0}, "the scenario has " + std::to_string(problems.size()) +
+                                                (problems.size() == 1 ? " problem:\n" : " problems:\n") + all);
   }
 }
 

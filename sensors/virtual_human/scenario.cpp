@@ -205,7 +205,8 @@ void Scenario::check_names(const std::vector<std::string>& objects, const std::v
   if (!problems.empty()) {
     std::string all;
     for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
-    throw InputError(SourceLocation{file, 0, 0}, all);
+    throw InputError(SourceLocation{file, 0, 0}, "the scenario has " + std::to_string(problems.size()) +
+                                                (problems.size() == 1 ? " problem:\n" : " problems:\n") + all);
   }
 }
 

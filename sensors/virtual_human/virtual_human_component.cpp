@@ -202,6 +202,11 @@ class VirtualHuman final : public selfsim::Component {
       robot_in_ = setup.consume<selfsim::robot::JointState>(robot_state_channel_);
       robot_joints_ = setup.services().get<selfsim::robot::RobotModelCache>()->load(robot_ref_, name_)->dof_names();
     }
+    // A world configured before this component is known now, so `selfsim validate` names
+    // a scenario's unknown objects; otherwise start() does.
+    if (!world_name_.empty()) {
+      if (auto world = setup.services().find<selfsim::world::VirtualWorld>(world_name_)) check_names(*world);
+    }
   }
 
   void start() override {
@@ -217,9 +222,11 @@ class VirtualHuman final : public selfsim::Component {
         if (part == "hand" || part == "forearm" || part == "upper_arm") parts_.push_back(part);
       }
     }
-    std::vector<std::string> object_names;
-    for (const auto& [id, o] : objects) object_names.push_back(id);
-    scenario_.check_names(object_names, vh::FaceModel::expressions());
+    if (world_) {
+      check_names(*world_);
+    } else {
+      scenario_.check_names({}, vh::FaceModel::expressions());
+    }
     performer_.emplace(body_, scenario_, options_, objects, robot_joints_, seed_);
   }
 
@@ -237,7 +244,7 @@ class VirtualHuman final : public selfsim::Component {
       suit_.read(performer_->values(), reading_);
       if (std::all_of(reading_.begin(), reading_.end(), [](double v) { return std::isfinite(v); })) {
         selfsim::mocap::MocapFrame frame{tick.t(), name_, channels_, reading_};
-        if (record_) record_->add_frame(frame.values);
+        if (record_) record(frame.values);
         mocap_out_.post(frame);
         mocap_out_.publish(std::move(frame));
       } else {
@@ -268,6 +275,21 @@ class VirtualHuman final : public selfsim::Component {
   }
 
  private:
+  // The recording's skeleton is in centimetres, so are its positions.
+  void record(const std::vector<double>& values) {
+    recorded_ = values;
+    for (std::size_t k = 0; k < recorded_.size(); ++k) {
+      if (!suit_.channels()[k].rotation) recorded_[k] *= 100.0;
+    }
+    record_->add_frame(recorded_);
+  }
+
+  void check_names(const selfsim::world::VirtualWorld& world) const {
+    std::vector<std::string> objects;
+    for (const auto& b : world.state().buttons) objects.push_back(b.id);
+    scenario_.check_names(objects, vh::FaceModel::expressions());
+  }
+
   void place_in_world() {
     const vh::Segments& s = performer_->segments();
     const auto cylinder = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -306,6 +328,7 @@ class VirtualHuman final : public selfsim::Component {
   std::vector<std::string> robot_joints_;
   std::vector<std::string> parts_;
   std::vector<double> reading_;
+  std::vector<double> recorded_;
   std::uint64_t dropped_ = 0;
   bool stop_requested_ = false;
   bool needs_robot_ = false;
