@@ -73,6 +73,9 @@ Performer::Performer(const Body& body, Scenario scenario, PerformerOptions optio
       links_.emplace_back(static_cast<std::size_t>(joint - robot_joints_.begin()), *channel);
     }
   }
+  std::vector<std::string> object_ids;
+  for (const auto& [id, object] : objects_) object_ids.push_back(id);
+  scenario_.check_names(object_ids, FaceModel::expressions());
   check_reach();
 }
 
@@ -138,7 +141,7 @@ void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vect
   double at = add_hold(t, t0 - t);
   at = add_move(at, hover, fitts((hover.palm - segments_.right_hand.palm).norm()));
   at = add_move(at, pressed, vary(0.35));
-  contact_start_ = at;
+  if (on_object) contact_start_ = at;
   at = add_hold(at, step.hold > 0 ? step.hold : vary(0.2));
   HandPose lifted = pressed;
   if (slip) {
@@ -147,7 +150,7 @@ void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vect
     at = add_move(at, slid, vary(0.2 + 2.0 * step.slip));
     lifted = slid;
   }
-  contact_end_ = at;
+  if (on_object) contact_end_ = at;
   lifted.palm.z() = hover.palm.z();
   at = add_move(at, lifted, vary(0.3));
   at = add_move(at, rest_, fitts((rest_.palm - lifted.palm).norm()));
@@ -331,7 +334,11 @@ void Performer::imitate(double t) {
   // Now and then, while the robot is seen, a movement of a random zone that imitates nothing.
   if (distraction_end_ < t && !links_.empty() && !robot_history_.empty() &&
       std::uniform_real_distribution<double>(0.0, 1.0)(random_) < distraction_rate_ * dt) {
-    const std::string& zone = options_.imitation[std::uniform_int_distribution<std::size_t>(0, links_.size() - 1)(random_)].zone;
+    std::vector<std::string> zones;  // each zone as likely as another, however many joints it has
+    for (const auto& link : options_.imitation) {
+      if (std::find(zones.begin(), zones.end(), link.zone) == zones.end()) zones.push_back(link.zone);
+    }
+    const std::string zone = zones[std::uniform_int_distribution<std::size_t>(0, zones.size() - 1)(random_)];
     distraction_start_ = t;
     distraction_end_ = t + std::uniform_real_distribution<double>(1.0, 1.6)(random_);
     distraction_offsets_.assign(values_.size(), 0.0);
