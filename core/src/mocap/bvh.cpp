@@ -138,7 +138,16 @@ void parse_joint(Tokens& tokens, std::vector<BvhJoint>& joints, std::size_t& cha
   BvhJoint joint;
   const Token& name = tokens.take("a joint name");
   if (name.text == "{") tokens.fail(name, "the " + std::string(keyword.text) + " has no name");
-  joint.name = std::string(name.text);
+  // Some rigs name joints with spaces ("Bip01 L Thigh"): the name is the rest of its line up
+  // to the '{', kept exactly as written.
+  std::string_view full_name = name.text;
+  while (const Token* more = tokens.peek()) {
+    if (more->line != name.line || more->text == "{" || more->text == "}") break;
+    const Token& word = tokens.take("a joint name");
+    full_name = std::string_view(name.text.data(),
+                                 static_cast<std::size_t>(word.text.data() + word.text.size() - name.text.data()));
+  }
+  joint.name = std::string(full_name);
   joint.parent = parent;
   joint.line = keyword.line;
   tokens.expect("{");
@@ -416,9 +425,9 @@ Eigen::Isometry3d BvhClip::local_transform(std::span<const double> values, std::
   for (std::size_t k = 0; k < joint.channels.size(); ++k) {
     const double v = values[joint.first_channel + k];
     switch (joint.channels[k]) {
-      case BvhChannel::Xposition: position.x() += v; break;
-      case BvhChannel::Yposition: position.y() += v; break;
-      case BvhChannel::Zposition: position.z() += v; break;
+      case BvhChannel::Xposition: position.x() = v; break;
+      case BvhChannel::Yposition: position.y() = v; break;
+      case BvhChannel::Zposition: position.z() = v; break;
       case BvhChannel::Xrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitX()); break;
       case BvhChannel::Yrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitY()); break;
       case BvhChannel::Zrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitZ()); break;

@@ -81,8 +81,9 @@ class BvhClip {
                                       std::string* bad_token = nullptr) const;
   void add_frame(std::span<const double> values);
 
-  // A joint's transform relative to its parent in one frame: offset, then the frame's
-  // position channels (replacing nothing: added to the offset), then its rotations.
+  // A joint's transform relative to its parent in one frame: its offset, with each position
+  // channel replacing that coordinate of the offset (as Blender, three.js and the
+  // exporters that write positions on every joint read them), then its rotations.
   [[nodiscard]] Eigen::Isometry3d local_transform(std::size_t frame, std::size_t joint) const;
   // Every joint's transform in the file's world frame for one frame.
   [[nodiscard]] std::vector<Eigen::Isometry3d> global_transforms(std::size_t frame) const;
