@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "../../support/events.hpp"
+#include "selfsim/mocap/face_frame.hpp"
+#include "selfsim/mocap/mocap_frame.hpp"
 #include "selfsim/runtime/runtime.hpp"
+#include "selfsim/world/human_truth.hpp"
 
 using namespace selfsim;
 using test_support::of_type;
@@ -107,4 +110,34 @@ TEST(HumanDemo, TheScenarioEndsTheRunAndTheSameSeedGivesTheSameLog) {
   const auto ours = of_type(demo_events(), "human_motion_ended");
   ASSERT_EQ(other.size(), ours.size());
   EXPECT_NE(other[2].t, ours[2].t) << "another seed, other timing";
+}
+
+TEST(HumanDemo, TheSuitTheFaceAndTheTruthArePublished) {
+  EventLog log;
+  Runtime runtime(load_config(kDemo), log, RuntimeOptions{});
+  runtime.prepare();
+  auto suit = runtime.bus().consume<mocap::MocapFrame>("test", "mocap", true);
+  auto face = runtime.bus().consume<mocap::FaceFrame>("test", "face", true);
+  auto truth = runtime.bus().consume<world::HumanTruth>("test", "human.truth", true);
+  runtime.run();
+
+  ASSERT_NE(suit.latest(), nullptr);
+  EXPECT_EQ(suit.latest()->channels->size(), 30u);
+  EXPECT_EQ(suit.latest()->values.size(), 30u);
+  for (double v : suit.latest()->values) EXPECT_TRUE(std::isfinite(v));
+
+  ASSERT_NE(face.latest(), nullptr);
+  const mocap::FaceFrame& f = *face.latest();
+  ASSERT_EQ(f.points.size(), f.names->size());
+  EXPECT_GE(f.points.size(), 19u);
+  // The person stands across the table: its face is in the robot's view, upright.
+  EXPECT_GT(f.head_translation.x(), 0.0);
+  EXPECT_LT(f.head_translation.x(), 640.0);
+  EXPECT_GT(f.head_translation.y(), 0.0);
+  EXPECT_LT(f.head_translation.y(), 480.0);
+  EXPECT_LT(std::abs(f.head_roll), 0.3);
+
+  ASSERT_NE(truth.latest(), nullptr);
+  EXPECT_TRUE(truth.latest()->finished);
+  EXPECT_EQ(truth.latest()->source, "human");
 }
