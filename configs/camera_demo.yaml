@@ -9,6 +9,10 @@
 # For a recorded video of the run, replace the camera with
 #   {name: camera, type: sensor.opencv_camera, params: {file: VIDEO, calibration: cameras/overhead.yaml, rate_divisor: 10}}
 # For speed without rendering: set ground_truth: true on the camera and drop percept.vision.
+# The camera leaves Leo out of the picture (robot: false): with Leo drawn, its finger
+# splits the red button's blob in two while pressing it and its hand hides green during
+# the point, and the vision chain does not yet merge a blob's pieces, so red's belief
+# would be split. Set robot: true to see Leo's arm hide the buttons.
 description: Leo presses red and blue in the virtual world, seen through the overhead camera into beliefs
 seed: 1
 
@@ -29,7 +33,7 @@ components:
     params: {file: worlds/buttons.yaml, world_view: true}
   - name: camera
     type: sensor.virtual_camera
-    params: {world: world, calibration: cameras/overhead.yaml, noise: 3.0, rate_divisor: 10}
+    params: {world: world, calibration: cameras/overhead.yaml, noise: 3.0, rate_divisor: 10, robot: false}
   - name: vision
     type: percept.vision
     params: {calibration: cameras/overhead.yaml, input: camera.image, output: percepts}

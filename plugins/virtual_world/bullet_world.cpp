@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
+#include "selfsim/guard/convex_hull.hpp"
 #include "selfsim/util/nearest.hpp"
 
 namespace selfsim::world {
@@ -75,6 +77,7 @@ BulletWorld::BulletWorld(WorldFile file, std::shared_ptr<const robot::RobotModel
       problems.push_back(file_.robot_where.str() + ": at the robot's initial pose, " + sentence);
     }
     state_.robot_joints = requested_q_;
+    build_robot_bodies();
   }
   if (!problems.empty()) {
     std::string text;
@@ -181,6 +184,40 @@ std::vector<guard::WorldObject> BulletWorld::obstacles() const {
   return out;
 }
 
+void BulletWorld::build_robot_bodies() {
+  std::map<const robot::TriangleMesh*, std::vector<Eigen::Vector3d>> hulls;  // a mesh used twice is hulled once
+  for (std::size_t l = 0; l < model_->links().size(); ++l) {
+    const robot::Link& link = model_->links()[l];
+    for (const auto& geometry : link.collisions) {
+      guard::WorldObject body;
+      body.name = link.name;
+      if (const auto* mesh = geometry.mesh()) {
+        auto& points = hulls[mesh->mesh.get()];
+        if (points.empty()) {
+          // The scene has already hulled every mesh (and refused degenerate ones), so this cannot throw.
+          points = guard::compute_convex_hull(mesh->mesh->vertices, "link '" + link.name + "' mesh " + mesh->uri).vertices;
+        }
+        body.shape = guard::ConvexMesh{points};
+      } else if (const auto* box = std::get_if<robot::Box>(&geometry.shape)) {
+        body.shape = *box;
+      } else if (const auto* cylinder = std::get_if<robot::Cylinder>(&geometry.shape)) {
+        body.shape = *cylinder;
+      } else {
+        body.shape = std::get<robot::Sphere>(geometry.shape);
+      }
+      robot_bodies_.push_back(std::move(body));
+      body_frames_.push_back({l, geometry.origin});
+    }
+  }
+  place_robot_bodies();
+}
+
+void BulletWorld::place_robot_bodies() {
+  for (std::size_t i = 0; i < robot_bodies_.size(); ++i) {
+    robot_bodies_[i].pose = link_poses_[body_frames_[i].link] * body_frames_[i].origin;
+  }
+}
+
 Eigen::Vector3d BulletWorld::human_part_top(std::size_t part) const {
   const Eigen::Isometry3d& pose = state_.human.at(part).pose;
   if (const auto* cyl = std::get_if<robot::Cylinder>(&file_.human[part].shape)) {
@@ -235,6 +272,7 @@ void BulletWorld::step(double t, std::vector<WorldEvent>& events) {
   if (model_) {
     model_->forward_kinematics(requested_q_, link_poses_);
     scene_.place_robot(link_poses_);
+    place_robot_bodies();
   }
   for (std::size_t k = 0; k < human_requested_.size(); ++k) scene_.place_human_part(k, human_requested_[k]);
 

@@ -1,6 +1,6 @@
 // BulletWorld: the VirtualWorld of the `world.virtual` plugin. It owns the Bullet scene
-// (BulletScene), the button logic (ButtonLogic), the robot's joints and link poses, and
-// the human's parts. step() applies the joints and poses set since the last step, finds
+// (BulletScene), the button logic (ButtonLogic), the robot's joints, link poses and
+// bodies (its collision shapes, for the cameras), and the human's parts. step() applies the joints and poses set since the last step, finds
 // how far each button is pushed, toggles and locks buttons, and reports what happened as
 // events. Construction checks the world: objects that overlap, buttons that do not stand
 // on the table, and a robot whose initial pose reaches into anything are refused.
@@ -45,6 +45,8 @@ class BulletWorld final : public VirtualWorld {
   void set_human_part(std::string_view part, const Eigen::Isometry3d& pose) override;
   [[nodiscard]] std::vector<std::string> human_parts() const override;
   [[nodiscard]] std::vector<guard::WorldObject> obstacles() const override;
+  // The shapes are made once (mesh hulls' vertices in the geometry frame); step() moves them.
+  [[nodiscard]] std::vector<guard::WorldObject> robot_bodies() const override { return robot_bodies_; }
 
   [[nodiscard]] const WorldFile& file() const { return file_; }
   [[nodiscard]] const robot::RobotModel* model() const { return model_.get(); }
@@ -58,6 +60,8 @@ class BulletWorld final : public VirtualWorld {
 
  private:
   void refresh_state(double t);
+  void build_robot_bodies();
+  void place_robot_bodies();
 
   WorldFile file_;
   std::shared_ptr<const robot::RobotModel> model_;
@@ -69,6 +73,12 @@ class BulletWorld final : public VirtualWorld {
   std::vector<BulletScene::Reach> reach_;
   std::vector<ButtonEvent> button_events_;
   std::vector<double> cap_depth_;  // where the scene's caps are
+  std::vector<guard::WorldObject> robot_bodies_;  // in link order, then <collision> order
+  struct BodyFrame {
+    std::size_t link = 0;
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // the geometry frame in the link frame
+  };
+  std::vector<BodyFrame> body_frames_;  // per robot body
   WorldState state_;
   bool announced_ = false;
 };

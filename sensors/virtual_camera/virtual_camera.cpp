@@ -1,7 +1,8 @@
 // sensor.virtual_camera: renders the virtual world (world.virtual) from a calibrated
-// overhead camera into a CameraFrame every rate_divisor-th tick, with seeded pixel noise
-// and an optional occluding rectangle, for percept.vision. In ground-truth mode it skips
-// rendering and posts the PerceptDatum events the vision chain would give, for speed.
+// overhead camera into a CameraFrame every rate_divisor-th tick, the robot's links
+// included, with seeded pixel noise and an optional occluding rectangle, for
+// percept.vision. In ground-truth mode it skips rendering and posts the PerceptDatum
+// events the vision chain would give (a button under the robot's arm is not seen), for speed.
 #include <opencv2/core.hpp>
 
 #include "selfsim/perception_system/camera_frame.hpp"
@@ -39,6 +40,7 @@ class VirtualCamera final : public selfsim::Component {
         percepts_channel_(args.params.get_string("percepts_channel")),
         rate_divisor_(static_cast<std::uint64_t>(args.params.get_int("rate_divisor"))),
         ground_truth_(args.params.get_bool("ground_truth")),
+        draw_robot_(args.params.get_bool("robot")),
         renderer_(vision::load_calibration(args.params.get_string("calibration")),
                   vision::RenderOptions{args.params.get_double("noise"),
                                         occlusion_from(args.params.get_json("occlusion"), args.name)},
@@ -68,13 +70,15 @@ class VirtualCamera final : public selfsim::Component {
     if (tick.index() % rate_divisor_ != 0) return;
     const auto& state = world_->state();
     const auto obstacles = world_->obstacles();
+    const auto robot = draw_robot_ ? world_->robot_bodies() : std::vector<selfsim::guard::WorldObject>{};
     if (ground_truth_) {
-      for (auto& d : vision::ground_truth_percepts(state, obstacles, renderer_.calibration(), vision_options_, tick.t(), name_)) {
+      for (auto& d : vision::ground_truth_percepts(state, obstacles, robot, renderer_.calibration(), vision_options_,
+                                                   tick.t(), name_)) {
         percepts_out_.post(std::move(d));
       }
       return;
     }
-    renderer_.render(state, obstacles, image_);
+    renderer_.render(state, obstacles, robot, image_);
     frames_out_.publish(vision::to_frame(image_, tick.t(), name_));
   }
 
@@ -85,6 +89,7 @@ class VirtualCamera final : public selfsim::Component {
   std::string percepts_channel_;
   std::uint64_t rate_divisor_;
   bool ground_truth_;
+  bool draw_robot_;
   vision::OverheadRenderer renderer_;
   vision::VisionOptions vision_options_;
   selfsim::Services* services_ = nullptr;
@@ -107,6 +112,9 @@ SELFSIM_PLUGIN(virtual_camera, "0.1.0") {
        ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian pixel noise (grey levels)").range(0, 100),
        ParamSpec::Json("occlusion", nullptr, "null, or a rectangle [x, y, width, height] (pixels) painted over the image"),
        ParamSpec::Int("rate_divisor", 1, "Render every Nth tick").range(1, 1e6),
+       ParamSpec::Bool("robot", true,
+                       "Draw the robot's links (VirtualWorld::robot_bodies()), which hide what is below them; "
+                       "false: the world as if the robot were not there"),
        ParamSpec::Bool("ground_truth", false,
                        "Skip rendering: post the PerceptDatum events the vision chain would give on percepts_channel"),
        ParamSpec::String("percepts_channel", "percepts", "Ground-truth mode: channel of the PerceptDatum events"),

@@ -43,6 +43,22 @@ inline std::vector<guard::WorldObject> obstacles(const Eigen::Vector3d& hand = {
   return {table, h, forearm};
 }
 
+// A robot body (as VirtualWorld::robot_bodies() gives them) of `shape` centred at `centre`.
+inline guard::WorldObject robot_body(const std::string& link, guard::ObjectShape shape, const Eigen::Vector3d& centre) {
+  guard::WorldObject o{link, std::move(shape), Eigen::Isometry3d::Identity(), -1.0};
+  o.pose.translation() = centre;
+  return o;
+}
+
+// An 8 cm x 8 cm x 4 cm box hanging with its middle 7 cm above the blue button's cap (its
+// underside 5 cm above it), and the same box beside the buttons, over bare table.
+inline guard::WorldObject box_above_blue() {
+  return robot_body("right_hand", robot::Box{{0.08, 0.08, 0.04}}, {0.34, -0.17, 0.10});
+}
+inline guard::WorldObject box_beside_buttons() {
+  return robot_body("right_hand", robot::Box{{0.08, 0.08, 0.04}}, {0.55, -0.17, 0.10});
+}
+
 inline std::string calibration_path() { return std::string(SELFSIM_SOURCE_DIR) + "/configs/cameras/overhead.yaml"; }
 
 // A file in this test program's own scratch folder, holding `text` if there is any.

@@ -79,6 +79,12 @@ class VirtualWorld {
   // the table, every button (its cap at its current depth), every human part. The same
   // names in every call, so the guard can add them once and then move them.
   [[nodiscard]] virtual std::vector<guard::WorldObject> obstacles() const = 0;
+  // The robot's links' collision shapes at their poses after the last step (base frame),
+  // one per <collision> element, each named by its link (a link with several elements
+  // gives several bodies of its name); meshes as guard::ConvexMesh with their points in
+  // the object frame. In the same order with the same names in every call; only the
+  // poses change. Cameras draw them. Empty for a world without a robot (the default).
+  [[nodiscard]] virtual std::vector<guard::WorldObject> robot_bodies() const;
 };
 
 }  // namespace selfsim::world
