@@ -14,7 +14,8 @@
 // Bump whenever PluginManifest, PluginRegistrar, Component or any type crossing the
 // plugin boundary changes layout or meaning.
 //   2: PluginRegistrar collects percept kinds; TypeInfo gained factory_with_registry;
-//      PluginInfo lists percept_kinds.
+//      PluginInfo lists percept_kinds; TickContext carries the stop flag; VirtualWorld
+//      gained robot_bodies().
 #define SELFSIM_PLUGIN_ABI_VERSION 2u
 #define SELFSIM_PLUGIN_ENTRY_SYMBOL "selfsim_plugin_entry"
 
