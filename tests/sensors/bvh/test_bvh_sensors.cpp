@@ -12,6 +12,7 @@
 #include <fstream>
 #include <thread>
 
+#include "../../support/component_rig.hpp"
 #include "selfsim/events/event_log.hpp"
 #include "selfsim/mocap/mocap_frame.hpp"
 #include "selfsim/plugin/loader.hpp"
@@ -59,54 +60,21 @@ std::string write_clip(int frames) {
   return path.string();
 }
 
-// A loaded bvh plugin and one component of it with its bus.
+// A loaded bvh plugin and one component of it (tests/support/component_rig.hpp), with a
+// consumer of its frames.
 struct Rig {
-  Registry registry;
-  Bus bus;
-  Services services;
-  EventLog log;
-  std::shared_ptr<Component> component;
+  test_support::ComponentRig rig;
   Subscriber<MocapFrame> frames;
 
-  Rig(const std::string& type, const nlohmann::json& json_params) {
-    PluginLoader(registry).load(std::string(SELFSIM_PLUGIN_DIR) + "/selfsim_bvh.so");
-    log.keep_in_memory();
-    auto info = registry.find(type);
-    ComponentArgs args;
-    args.name = "suit";
-    args.type = type;
-    for (const auto& spec : info->info.params) {
-      if (spec.default_value) args.params.set(spec.name, *spec.default_value);
-    }
-    for (const auto& [key, value] : json_params.items()) {
-      if (value.is_string()) {
-        args.params.set(key, value.get<std::string>());
-      } else if (value.is_boolean()) {
-        args.params.set(key, value.get<bool>());
-      } else if (value.is_number_integer()) {
-        args.params.set(key, value.get<std::int64_t>());
-      } else if (value.is_number()) {
-        args.params.set(key, value.get<double>());
-      } else {
-        args.params.set(key, value);
-      }
-    }
-    component = registry.create(args);
-    Setup setup(bus, services, "suit");
-    component->configure(setup);
-    frames = bus.consume<MocapFrame>("test", "mocap");
-  }
-  void tick(std::uint64_t index, double dt) {
-    bus.begin_tick(index);
-    TickContext context(static_cast<double>(index) * dt, dt, index, log, component_name);
-    component->tick(context);
-  }
+  Rig(const std::string& type, const nlohmann::json& params)
+      : rig(std::string(SELFSIM_PLUGIN_DIR) + "/selfsim_bvh.so", type, params, "suit"),
+        frames(rig.consume<MocapFrame>("mocap")) {}
+  void tick(std::uint64_t index, double dt) { rig.tick(index, dt); }
   std::vector<std::string> event_types() const {
     std::vector<std::string> types;
-    for (const auto& e : log.events()) types.push_back(e.type);
+    for (const auto& e : rig.events()) types.push_back(e.type);
     return types;
   }
-  std::string component_name = "suit";
 };
 
 // A one-connection-at-a-time loopback server that sends scripted text per connection.
@@ -199,14 +167,14 @@ TEST(BvhStreamSensor, StreamedFramesMatchFilePlaybackDespiteGarbageAndADrop) {
   std::string second = header + frame_line(3) + "\n" + frame_line(4) + "\n";
   ScriptedServer server({first, second});
   Rig rig("sensor.bvh_stream", {{"port", server.port()}, {"reconnect_s", 0.05}});
-  rig.component->start();
+  rig.rig.start();
   std::vector<MocapFrame> received;
   for (std::uint64_t i = 0; i < 400 && received.size() < 5; ++i) {
     rig.tick(i, 0.01);
     for (const auto& f : rig.frames.events()) received.push_back(f);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  rig.component->stop();
+  rig.rig.stop();
   ASSERT_EQ(received.size(), 5u);
 
   Rig file("sensor.bvh_file", {{"file", write_clip(5)}});
@@ -215,7 +183,7 @@ TEST(BvhStreamSensor, StreamedFramesMatchFilePlaybackDespiteGarbageAndADrop) {
     EXPECT_EQ(received[i].values, file.frames.latest()->values) << "frame " << i;
     EXPECT_EQ(*received[i].channels, *file.frames.latest()->channels);
   }
-  auto events = rig.log.events();
+  auto events = rig.rig.events();
   const Event* dropped = nullptr;
   for (const auto& e : events) {
     if (e.type == "mocap_stream_dropped") dropped = &e;
@@ -240,9 +208,9 @@ TEST(BvhStreamSensor, AServerThatIsNotThereMakesTheSensorStale) {
   const int port = ntohs(address.sin_port);
   ::close(fd);
   Rig rig("sensor.bvh_stream", {{"port", port}, {"stale_after_s", 0.1}, {"reconnect_s", 0.05}});
-  rig.component->start();
+  rig.rig.start();
   for (std::uint64_t i = 0; i < 20; ++i) rig.tick(i, 0.01);
-  rig.component->stop();
+  rig.rig.stop();
   EXPECT_THAT(rig.event_types(), ::testing::ElementsAre("sensor_stale"));
   EXPECT_FALSE(rig.frames.has_value());
 }
