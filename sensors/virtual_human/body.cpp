@@ -122,11 +122,12 @@ std::vector<double> Body::neutral() const {
   return values;
 }
 
-double Body::distance_from_shoulder(const Eigen::Vector3d& palm) const {
-  const Eigen::Vector3d shoulder(proportions_.stand_at.x(), proportions_.stand_at.y() + proportions_.shoulder_half_width,
-                                 proportions_.hip_height + proportions_.torso);
-  return (palm - shoulder).norm();
+Eigen::Vector3d Body::upright_shoulder() const {
+  return {proportions_.stand_at.x(), proportions_.stand_at.y() + proportions_.shoulder_half_width,
+          proportions_.hip_height + proportions_.torso};
 }
+
+double Body::distance_from_shoulder(const Eigen::Vector3d& palm) const { return (palm - upright_shoulder()).norm(); }
 
 std::optional<std::vector<double>> Body::reach(const HandPose& hand, const std::vector<double>& from,
                                                double reach_margin) const {

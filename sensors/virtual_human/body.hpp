@@ -75,6 +75,7 @@ class Body {
                                                          double reach_margin = 0.95) const;
   // How far the hand's wrist would be from the shoulder of the upright body (m), and the
   // arm's length: for sentences about unreachable targets.
+  [[nodiscard]] Eigen::Vector3d upright_shoulder() const;  // the right shoulder, standing straight
   [[nodiscard]] double distance_from_shoulder(const Eigen::Vector3d& palm) const;
   [[nodiscard]] double arm_length() const { return proportions_.upper_arm + proportions_.forearm; }
 

@@ -89,14 +89,9 @@ double Performer::pause() {
   return std::uniform_real_distribution<double>(options_.pause_min, options_.pause_max)(random_);
 }
 
-Eigen::Vector3d Performer::upright_shoulder() const {
-  const BodyProportions& p = body_.proportions();
-  return {p.stand_at.x(), p.stand_at.y() + p.shoulder_half_width, p.hip_height + p.torso};
-}
-
 HandPose Performer::press_pose(const Eigen::Vector3d& contact, double depth) const {
   const BodyProportions& p = body_.proportions();
-  Eigen::Vector3d heading = contact - upright_shoulder();
+  Eigen::Vector3d heading = contact - body_.upright_shoulder();
   heading.z() = 0.0;
   heading = heading.norm() > 1e-6 ? heading.normalized() : kTowardRobot;
   // The fingers' pads, 4 cm behind the fingertips, push on the contact point.
@@ -161,7 +156,7 @@ void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vect
 }
 
 void Performer::plan_wave(double t, const ScenarioStep& step) {
-  const Eigen::Vector3d shoulder = upright_shoulder();
+  const Eigen::Vector3d shoulder = body_.upright_shoulder();
   const Eigen::Vector3d centre = shoulder + Eigen::Vector3d(-0.20, 0.12, 0.20);
   const Eigen::Vector3d toward_person(1, 0, 0);
   const auto wave_pose = [&](double side) {
@@ -184,7 +179,7 @@ void Performer::plan_wave(double t, const ScenarioStep& step) {
 
 void Performer::plan_point(double t, const ScenarioStep& step) {
   const BodyProportions& p = body_.proportions();
-  const Eigen::Vector3d shoulder = upright_shoulder();
+  const Eigen::Vector3d shoulder = body_.upright_shoulder();
   const Eigen::Vector3d top = objects_.at(step.object).top;
   const Eigen::Vector3d direction = (top - shoulder).normalized();
   const HandPose aim = HandPose::facing(shoulder + direction * (0.8 * body_.arm_length() + p.hand / 2), direction, kUp);

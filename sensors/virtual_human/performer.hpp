@@ -97,7 +97,6 @@ class Performer {
   [[nodiscard]] double vary(double seconds);
   [[nodiscard]] double pause();
   [[nodiscard]] HandPose hand_at(double t) const;
-  [[nodiscard]] Eigen::Vector3d upright_shoulder() const;  // the right shoulder of the body standing straight
   [[nodiscard]] HandPose press_pose(const Eigen::Vector3d& contact, double depth) const;
   void imitate(double t);
   void check_reach() const;

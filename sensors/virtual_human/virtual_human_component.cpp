@@ -222,11 +222,6 @@ class VirtualHuman final : public selfsim::Component {
         if (part == "hand" || part == "forearm" || part == "upper_arm") parts_.push_back(part);
       }
     }
-    if (world_) {
-      check_names(*world_);
-    } else {
-      scenario_.check_names({}, vh::FaceModel::expressions());
-    }
     performer_.emplace(body_, scenario_, options_, objects, robot_joints_, seed_);
   }
 
