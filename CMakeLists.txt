@@ -17,6 +17,8 @@ option(SELFSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SelfsimDependencies)
+include(SelfsimWarnings)
+include(SelfsimSystem)
 include(SelfsimPlugin)
 
 if(SELFSIM_SANITIZE)
@@ -28,7 +30,10 @@ endif()
 set(SELFSIM_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/selfsim/plugins)
 set(SELFSIM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/selfsim/plugins)
 
+# The layers, bottom up: the kernel, the thesis's systems, the command line, the plugins.
 add_subdirectory(core)
+add_subdirectory(systems)
+add_subdirectory(apps/selfsim)
 foreach(plugin_root plugins sensors actuators actions)
   selfsim_add_plugin_folders(${CMAKE_CURRENT_SOURCE_DIR}/${plugin_root})
 endforeach()
@@ -40,3 +45,18 @@ endif()
 if(SELFSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The installed CMake package: find_package(selfsim) gives selfsim::core, the systems
+# (selfsim::guard, selfsim::perception, ...) and selfsim_add_plugin().
+include(CMakePackageConfigHelpers)
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/selfsim)
+install(EXPORT selfsimTargets NAMESPACE selfsim:: DESTINATION ${config_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/selfsimConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/selfsimConfig.cmake INSTALL_DESTINATION ${config_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/selfsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/selfsimConfig.cmake
+  ${PROJECT_BINARY_DIR}/selfsimConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/SelfsimPlugin.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/SelfsimWarnings.cmake
+  DESTINATION ${config_dir})

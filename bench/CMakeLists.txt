@@ -18,7 +18,7 @@ foreach(child ${children})
     continue()
   endif()
   add_executable(bench_${name} ${sources})
-  target_link_libraries(bench_${name} PRIVATE selfsim::core benchmark::benchmark)
+  target_link_libraries(bench_${name} PRIVATE selfsim::core selfsim::systems benchmark::benchmark)
   target_compile_definitions(bench_${name} PRIVATE
     SELFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SELFSIM_PLUGIN_DIR="${SELFSIM_PLUGIN_OUTPUT_DIR}"

@@ -6,15 +6,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-# Robot models (core/src/robot): URDF through urdfdom (it brings console_bridge and
-# TinyXML), meshes through assimp. Both are private to libselfsim_core.
+# Robot models (systems/robot): URDF through urdfdom (it brings console_bridge and
+# TinyXML), meshes through assimp. Both are private to libselfsim_robot.
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
-# The collision guard (core/src/guard): Bullet's double-precision build, and only it
-# (DESIGN.md section 3). Its cflags carry -DBT_USE_DOUBLE_PRECISION.
+# The collision guard (systems/guard): Bullet's double-precision build, and only it
+# (see systems/guard/README.md). Its cflags carry -DBT_USE_DOUBLE_PRECISION.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-# The UDP motor protocol's CRC-32 (core/src/motor_system/udp_protocol.cpp).
+# The UDP motor protocol's CRC-32 (systems/motor/src/udp_protocol.cpp).
 find_package(ZLIB REQUIRED)
-# Cameras and vision (plugins/vision, sensors/virtual_camera, sensors/opencv_camera) and
-# the CLI's `camera snapshot`; never the core library.
+# Cameras and vision (systems/vision and the plugins on it) and
+# the CLI's `camera snapshot`; never the kernel.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)

@@ -1,8 +1,10 @@
 # selfsim_add_plugin(NAME SOURCES file... [LINK target...] [OUTPUT_DIRECTORY dir] [NO_INSTALL])
 #
 # Builds a selfsim plugin: a shared object named selfsim_NAME.so that exports one
-# entry point (see selfsim/plugin/plugin.hpp, SELFSIM_PLUGIN). Works in the selfsim
-# tree and, after find_package(selfsim), in any other project.
+# entry point (see selfsim/plugin/plugin.hpp, SELFSIM_PLUGIN), with the project's
+# warnings. LINK names the systems it stands on (selfsim::guard, selfsim::perception...)
+# and any other library; never another plugin. Works in the selfsim tree and, after
+# find_package(selfsim), in any other project.
 #
 # In the selfsim tree the plugin lands in the build's plugins/ folder, which the core
 # searches by default, and is installed beside the core's own plugins. OUTPUT_DIRECTORY
@@ -20,12 +22,15 @@ function(selfsim_add_plugin NAME)
     OUTPUT_NAME "selfsim_${NAME}"
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
+  selfsim_target_warnings(${target})
   if(ARG_OUTPUT_DIRECTORY)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   elseif(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_PLUGIN_OUTPUT_DIR})
   endif()
   if(DEFINED SELFSIM_PLUGIN_INSTALL_DIR AND NOT ARG_NO_INSTALL)
+    # Installed plugins find the system libraries two folders up (lib/selfsim/plugins -> lib).
+    set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
     install(TARGETS ${target} LIBRARY DESTINATION ${SELFSIM_PLUGIN_INSTALL_DIR})
   endif()
 endfunction()

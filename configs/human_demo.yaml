@@ -1,4 +1,4 @@
-# The virtual human at Leo's table (DESIGN.md section 4): it imitates Leo while Leo wiggles
+# The virtual human at Leo's table (sensors/virtual_human/README.md): it imitates Leo while Leo wiggles
 # each zone of its body in turn, then presses red, slips off blue,
 # presses green, presses the air, waves, points and shows surprise.
 # Its hand and arm are bodies in the world, so

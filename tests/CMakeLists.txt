@@ -20,13 +20,15 @@ endfunction()
 # A plugin built only for tests; it lands in test_plugins/, not the default search path.
 function(selfsim_add_test_plugin NAME)
   selfsim_add_plugin(${NAME} ${ARGN} OUTPUT_DIRECTORY ${SELFSIM_TEST_PLUGIN_DIR} NO_INSTALL)
+  target_link_libraries(selfsim_plugin_${NAME} PRIVATE selfsim::systems)
 endfunction()
 
 # One GoogleTest program with a ctest entry per test case, labelled LABEL.
 function(selfsim_add_gtest target label)
   add_executable(${target} ${ARGN})
-  target_link_libraries(${target} PRIVATE selfsim::core GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE selfsim::core selfsim::systems GTest::gtest GTest::gmock GTest::gtest_main)
   selfsim_test_definitions(${target})
+  selfsim_target_warnings(${target})
   add_dependencies(${target} selfsim)
   gtest_discover_tests(${target}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
@@ -46,7 +48,7 @@ function(selfsim_add_test_folder root label_root dir)
   endif()
 endfunction()
 
-foreach(pair "core;core" "plugins;plugin" "sensors;sensor" "actuators;actuator" "actions;actions" "integration;integration")
+foreach(pair "core;core" "systems;system" "apps;app" "plugins;plugin" "sensors;sensor" "actuators;actuator" "actions;actions" "integration;integration")
   list(GET pair 0 root)
   list(GET pair 1 label_root)
   file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${root}/*)

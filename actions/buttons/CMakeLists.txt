@@ -1,1 +1,1 @@
-selfsim_add_plugin(actions_buttons SOURCES buttons_library.cpp)
+selfsim_add_plugin(actions_buttons SOURCES buttons_library.cpp LINK selfsim::actions)

@@ -1,1 +1,1 @@
-selfsim_add_plugin(actions_door SOURCES door_library.cpp)
+selfsim_add_plugin(actions_door SOURCES door_library.cpp LINK selfsim::actions)

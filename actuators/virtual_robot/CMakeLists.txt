@@ -1,1 +1,1 @@
-selfsim_add_plugin(virtual_robot SOURCES virtual_robot.cpp)
+selfsim_add_plugin(virtual_robot SOURCES virtual_robot.cpp LINK selfsim::world)

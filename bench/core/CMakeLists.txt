@@ -19,7 +19,7 @@ foreach(i RANGE 1 ${bench_plugin_count})
 endforeach()
 
 add_executable(bench_core plugin_load_bench.cpp scheduler_bench.cpp)
-target_link_libraries(bench_core PRIVATE selfsim::core benchmark::benchmark benchmark::benchmark_main ${CMAKE_DL_LIBS})
+target_link_libraries(bench_core PRIVATE selfsim::core selfsim::systems benchmark::benchmark benchmark::benchmark_main ${CMAKE_DL_LIBS})
 target_compile_options(bench_core PRIVATE -Wall -Wextra)
 target_compile_definitions(bench_core PRIVATE SELFSIM_BENCH_PLUGIN_DIR="${bench_plugin_dir}")
 set_target_properties(bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

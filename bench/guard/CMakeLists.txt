@@ -5,7 +5,7 @@
 #   bench_guard [benchmark flags] [--urdf FILE [--package-path NAME=DIR ...]] ...
 find_package(fcl REQUIRED)
 add_executable(bench_guard guard_bench.cpp)
-target_link_libraries(bench_guard PRIVATE selfsim::core benchmark::benchmark fcl)
+target_link_libraries(bench_guard PRIVATE selfsim::core selfsim::systems benchmark::benchmark fcl)
 target_compile_options(bench_guard PRIVATE -Wall -Wextra)
 target_compile_definitions(bench_guard PRIVATE SELFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_guard PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

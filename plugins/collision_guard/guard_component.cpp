@@ -13,6 +13,7 @@
 #include "selfsim/motor_system/joint_targets.hpp"
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/robot/joint_state.hpp"
+#include "selfsim/guard/allowed_cache.hpp"
 #include "selfsim/robot/model_cache.hpp"
 #include "selfsim/world/virtual_world.hpp"
 
@@ -44,7 +45,7 @@ class GuardComponent final : public Component {
     services_ = &setup.services();
     auto cache = setup.services().get<robot::RobotModelCache>();
     model_ = cache->load(args_.robot, args_.name);
-    guard_.emplace(*model_, *cache->allowed(model_), options_);
+    guard_.emplace(*model_, *setup.services().get<guard::AllowedCollisionsCache>()->allowed(model_), options_);
     static_links_ = find_static_links(*model_);
     targets_ = setup.consume<motor_system::JointTargets>(targets_channel_);
     state_ = setup.consume_optional<robot::JointState>(state_channel_);

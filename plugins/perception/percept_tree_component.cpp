@@ -1,6 +1,6 @@
 // percept.tree: the Perception System as one component. Builds a percept tree from a
 // YAML file (or an inline `tree` parameter) with the core's percept kinds and every kind
-// a loaded plugin registered (registrar.add_percept_kind), pushes every datum of its input
+// a loaded plugin registered (perception_system::add_percept_kind), pushes every datum of its input
 // channels through it, and posts one PerceptCollection per datum.
 // Bad input (NaN/Inf, out of range) is dropped and counted, never passed on; a sensor
 // that stops delivering is reported stale.

@@ -8,5 +8,4 @@ selfsim_add_plugin(virtual_world
     bullet_world.cpp
     ground_truth_view.cpp
     virtual_world_component.cpp
-  LINK PkgConfig::BULLET yaml-cpp)
-target_compile_options(selfsim_plugin_virtual_world PRIVATE -Wall -Wextra -Wpedantic)
+  LINK selfsim::world selfsim::actions PkgConfig::BULLET yaml-cpp)

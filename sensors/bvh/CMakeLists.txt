@@ -1,1 +1,1 @@
-selfsim_add_plugin(bvh SOURCES bvh_file_sensor.cpp bvh_stream_sensor.cpp bvh_plugin.cpp)
+selfsim_add_plugin(bvh SOURCES bvh_file_sensor.cpp bvh_stream_sensor.cpp bvh_plugin.cpp LINK selfsim::mocap)

@@ -1,1 +1,1 @@
-selfsim_add_plugin(scripted_percepts SOURCES scripted_percepts.cpp LINK yaml-cpp)
+selfsim_add_plugin(scripted_percepts SOURCES scripted_percepts.cpp LINK selfsim::perception yaml-cpp)

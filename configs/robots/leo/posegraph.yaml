@@ -1,4 +1,4 @@
-# Leo's pose graph: the Motor System's repertoire (DESIGN.md section 3, thesis 1.4.4).
+# Leo's pose graph: the Motor System's repertoire (systems/motor/README.md, thesis 1.4.4).
 #
 # Format
 #   rest: POSE                 the pose the robot starts from and returns to

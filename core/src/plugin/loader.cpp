@@ -75,7 +75,7 @@ PluginInfo PluginLoader::load(const std::string& path_in) {
     throw Error("plugin '" + info.name + "' (" + path +
                 ") threw a non-standard exception while registering its types; nothing from it was registered");
   }
-  registry_.commit(info, library, std::move(registrar.types()), std::move(registrar.percept_kinds()));
+  registry_.commit(info, library, std::move(registrar.types()), std::move(registrar.extensions()));
   return *registry_.find_plugin(info.name);
 }
 

@@ -34,12 +34,7 @@ const ParamSpec* TypeInfo::find_param(const std::string& param) const {
 
 void PluginRegistrar::add(TypeInfo info) { types_.push_back(std::move(info)); }
 
-void PluginRegistrar::add_percept_kind(PerceptKindInfo info) { percept_kinds_.push_back(std::move(info)); }
-
-void PluginRegistrar::add_percept_kind(std::string name, std::string summary,
-                                       perception_system::PerceptFactory::Builder build) {
-  add_percept_kind(PerceptKindInfo{std::move(name), std::move(summary), std::move(build)});
-}
+void PluginRegistrar::add_extension(ExtensionInfo info) { extensions_.push_back(std::move(info)); }
 
 namespace {
 
@@ -73,23 +68,27 @@ void check_type_name(const std::string& plugin, const TypeInfo& info) {
   }
 }
 
-bool is_kind_character(char c) {
+bool is_name_character(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
 }
 
-void check_percept_kind_name(const std::string& plugin, const PerceptKindInfo& info) {
-  const std::string role = "percept.";
-  const std::string kind = info.name.starts_with(role) ? info.name.substr(role.size()) : std::string();
-  if (kind.empty() || !std::all_of(kind.begin(), kind.end(), is_kind_character)) {
-    throw Error("plugin '" + plugin + "' registers percept kind '" + info.name +
-                "', which is not of the form percept.KIND with KIND made of letters, digits and '_' "
-                "(for example percept.pressure, written 'kind: pressure' in a percept tree)");
+void check_extension(const std::string& plugin, const ExtensionInfo& info) {
+  if (info.point.empty()) {
+    throw Error("plugin '" + plugin + "' registers extension '" + info.name + "' without naming its extension point");
   }
-  if (perception_system::PerceptFactory::is_standard_kind(kind)) {
-    throw Error("plugin '" + plugin + "' registers percept kind '" + info.name + "', but '" + kind +
-                "' is one of the core's standard percept kinds; nothing from '" + plugin + "' was registered");
+  const auto dot = info.name.find('.');
+  const bool well_formed = dot != std::string::npos && dot != 0 && dot + 1 < info.name.size() &&
+                           std::all_of(info.name.begin(), info.name.begin() + static_cast<std::ptrdiff_t>(dot),
+                                       is_name_character) &&
+                           std::all_of(info.name.begin() + static_cast<std::ptrdiff_t>(dot) + 1, info.name.end(),
+                                       is_name_character);
+  if (!well_formed) {
+    throw Error("plugin '" + plugin + "' registers " + info.point + " '" + info.name +
+                "', which is not of the form PREFIX.NAME made of letters, digits and '_'");
   }
-  if (!info.build) throw Error("plugin '" + plugin + "' registers percept kind '" + info.name + "' without a builder");
+  if (!info.factory.has_value()) {
+    throw Error("plugin '" + plugin + "' registers " + info.point + " '" + info.name + "' without a factory");
+  }
 }
 
 std::string from_path(const PluginInfo& plugin) {
@@ -99,7 +98,7 @@ std::string from_path(const PluginInfo& plugin) {
 }  // namespace
 
 void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library, std::vector<TypeInfo> types,
-                      std::vector<PerceptKindInfo> percept_kinds) {
+                      std::vector<ExtensionInfo> extensions) {
   std::unique_lock lock(mutex_);
   for (const auto& existing : plugins_) {
     if (existing.name == plugin.name) {
@@ -108,7 +107,7 @@ void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library,
     }
   }
   const std::string nothing = "; nothing from '" + plugin.name + "' was registered";
-  // Types and kinds share one namespace: a name is refused if it exists as either.
+  // Types and extensions share one namespace: a name is refused if it exists as either.
   auto refuse_if_taken = [&](const std::string& what, const std::string& name) {
     for (const auto& existing : types_) {
       if (existing->info.name == name) {
@@ -117,11 +116,11 @@ void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library,
                     (what == "type" ? "" : " as a component type") + nothing);
       }
     }
-    for (const auto& existing : percept_kinds_) {
+    for (const auto& existing : extensions_) {
       if (existing->info.name == name) {
         throw Error("plugin '" + plugin.name + "' registers " + what + " '" + name + "', which plugin '" +
                     existing->plugin.name + "' already registered" + from_path(existing->plugin) +
-                    (what == "type" ? " as a percept kind" : "") + nothing);
+                    (what == existing->info.point ? "" : " as a " + existing->info.point) + nothing);
       }
     }
   };
@@ -134,26 +133,27 @@ void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library,
     }
     refuse_if_taken("type", types[i].name);
   }
-  for (std::size_t i = 0; i < percept_kinds.size(); ++i) {
-    check_percept_kind_name(plugin.name, percept_kinds[i]);
+  for (std::size_t i = 0; i < extensions.size(); ++i) {
+    const ExtensionInfo& extension = extensions[i];
+    check_extension(plugin.name, extension);
     for (std::size_t j = 0; j < i; ++j) {
-      if (percept_kinds[j].name == percept_kinds[i].name) {
-        throw Error("plugin '" + plugin.name + "' registers percept kind '" + percept_kinds[i].name + "' twice" +
+      if (extensions[j].name == extension.name) {
+        throw Error("plugin '" + plugin.name + "' registers " + extension.point + " '" + extension.name + "' twice" +
                     nothing);
       }
     }
     for (const auto& own : types) {
-      if (own.name == percept_kinds[i].name) {
-        throw Error("plugin '" + plugin.name + "' registers '" + own.name + "' both as a type and as a percept kind" +
-                    nothing);
+      if (own.name == extension.name) {
+        throw Error("plugin '" + plugin.name + "' registers '" + own.name + "' both as a type and as a " +
+                    extension.point + nothing);
       }
     }
-    refuse_if_taken("percept kind", percept_kinds[i].name);
+    refuse_if_taken(extension.point, extension.name);
   }
   plugin.types.clear();
   for (const auto& t : types) plugin.types.push_back(t.name);
-  plugin.percept_kinds.clear();
-  for (const auto& k : percept_kinds) plugin.percept_kinds.push_back(k.name);
+  plugin.extensions.clear();
+  for (const auto& e : extensions) plugin.extensions.push_back(e.name);
   // Nothing below throws except allocation; build the new lists aside and swap them in.
   auto by_name = [](const auto& a, const auto& b) { return a->info.name < b->info.name; };
   auto next = types_;
@@ -161,16 +161,16 @@ void Registry::commit(PluginInfo plugin, std::shared_ptr<const Library> library,
     next.push_back(std::make_shared<const RegisteredType>(RegisteredType{library, std::move(t), plugin}));
   }
   std::sort(next.begin(), next.end(), by_name);
-  auto next_kinds = percept_kinds_;
-  for (auto& k : percept_kinds) {
-    next_kinds.push_back(
-        std::make_shared<const RegisteredPerceptKind>(RegisteredPerceptKind{library, std::move(k), plugin}));
+  auto next_extensions = extensions_;
+  for (auto& e : extensions) {
+    next_extensions.push_back(
+        std::make_shared<const RegisteredExtension>(RegisteredExtension{library, std::move(e), plugin}));
   }
-  std::sort(next_kinds.begin(), next_kinds.end(), by_name);
+  std::sort(next_extensions.begin(), next_extensions.end(), by_name);
   auto next_plugins = plugins_;
   next_plugins.push_back(std::move(plugin));
   types_.swap(next);
-  percept_kinds_.swap(next_kinds);
+  extensions_.swap(next_extensions);
   plugins_.swap(next_plugins);
 }
 
@@ -212,23 +212,32 @@ std::size_t Registry::size() const {
   return types_.size();
 }
 
-std::shared_ptr<const RegisteredPerceptKind> Registry::find_percept_kind(const std::string& name) const {
+std::shared_ptr<const RegisteredExtension> Registry::find_extension(const std::string& name) const {
   std::shared_lock lock(mutex_);
-  for (const auto& k : percept_kinds_) {
-    if (k->info.name == name) return k;
+  for (const auto& e : extensions_) {
+    if (e->info.name == name) return e;
   }
   return nullptr;
 }
 
-std::vector<std::shared_ptr<const RegisteredPerceptKind>> Registry::percept_kinds() const {
+std::vector<std::shared_ptr<const RegisteredExtension>> Registry::extensions() const {
   std::shared_lock lock(mutex_);
-  return percept_kinds_;
+  return extensions_;
 }
 
-std::vector<std::string> Registry::percept_kind_names() const {
+std::vector<std::shared_ptr<const RegisteredExtension>> Registry::extensions(const std::string& point) const {
+  std::shared_lock lock(mutex_);
+  std::vector<std::shared_ptr<const RegisteredExtension>> of_point;
+  for (const auto& e : extensions_) {
+    if (e->info.point == point) of_point.push_back(e);
+  }
+  return of_point;
+}
+
+std::vector<std::string> Registry::extension_names() const {
   std::shared_lock lock(mutex_);
   std::vector<std::string> names;
-  for (const auto& k : percept_kinds_) names.push_back(k->info.name);
+  for (const auto& e : extensions_) names.push_back(e->info.name);
   return names;
 }
 
@@ -236,9 +245,10 @@ std::shared_ptr<Component> Registry::create(const ComponentArgs& args) const {
   auto type = find(args.type);
   if (!type) {
     std::string sentence = "component '" + args.name + "' has unknown type '" + args.type + "'";
-    if (auto kind = find_percept_kind(args.type)) {
-      sentence += ": it is a percept kind (from plugin '" + kind->plugin.name + "'), not a component type; use it as 'kind: " +
-                  kind->info.kind() + "' in a percept.tree's tree";
+    if (auto extension = find_extension(args.type)) {
+      sentence += ": it is a " + extension->info.point + " (from plugin '" + extension->plugin.name +
+                  "'), not a component type";
+      if (!extension->info.usage.empty()) sentence += "; use it as " + extension->info.usage;
     } else if (auto near = nearest_name(args.type, type_names())) {
       sentence += " (did you mean '" + *near + "'?)";
     }

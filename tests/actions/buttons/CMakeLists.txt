@@ -1,2 +1,2 @@
-selfsim_add_gtest(test_actions_buttons "actions:buttons" ${CMAKE_CURRENT_SOURCE_DIR}/test_buttons.cpp)
+selfsim_add_gtest(test_actions_buttons "actions:buttons" ${CMAKE_CURRENT_SOURCE_DIR}/buttons_test.cpp)
 add_dependencies(test_actions_buttons selfsim_plugin_actions_buttons)

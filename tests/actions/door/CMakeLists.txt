@@ -1,2 +1,2 @@
-selfsim_add_gtest(test_actions_door "actions:door" ${CMAKE_CURRENT_SOURCE_DIR}/test_door.cpp)
+selfsim_add_gtest(test_actions_door "actions:door" ${CMAKE_CURRENT_SOURCE_DIR}/door_test.cpp)
 add_dependencies(test_actions_door selfsim_plugin_actions_door selfsim_plugin_actions_buttons)

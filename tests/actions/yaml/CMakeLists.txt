@@ -1,2 +1,2 @@
-selfsim_add_gtest(test_actions_yaml "actions:yaml" ${CMAKE_CURRENT_SOURCE_DIR}/test_yaml.cpp)
+selfsim_add_gtest(test_actions_yaml "actions:yaml" ${CMAKE_CURRENT_SOURCE_DIR}/yaml_test.cpp)
 add_dependencies(test_actions_yaml selfsim_plugin_actions_yaml selfsim_plugin_actions_buttons)

@@ -1,4 +1,4 @@
 # test_sensors_virtual_camera: sensor.virtual_camera in runs with world.virtual.
-selfsim_add_gtest(test_sensors_virtual_camera "sensor:virtual_camera" test_virtual_camera.cpp test_robot_in_view.cpp)
-target_link_libraries(test_sensors_virtual_camera PRIVATE selfsim_vision_support)
+selfsim_add_gtest(test_sensors_virtual_camera "sensor:virtual_camera" virtual_camera_test.cpp robot_in_view_test.cpp)
+target_link_libraries(test_sensors_virtual_camera PRIVATE selfsim::vision)
 add_dependencies(test_sensors_virtual_camera selfsim_plugin_vision selfsim_plugin_virtual_camera selfsim_plugin_virtual_world)

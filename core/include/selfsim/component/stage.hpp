@@ -1,4 +1,4 @@
-// The ordered stages of one scheduler tick (DESIGN section 2). Components run stage by
+// The ordered stages of one scheduler tick (docs/architecture.md). Components run stage by
 // stage; within a stage, in the order the config lists them.
 #pragma once
 

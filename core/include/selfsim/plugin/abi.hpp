@@ -4,19 +4,35 @@
 // first three fields (which never move, whatever the ABI version) before it reads
 // the rest: the ABI version, then the manifest's size and alignment. Anything that
 // does not match is refused with a sentence naming the file, what was expected and
-// what was found (DESIGN section 2; the habit of gz-plugin's Info checks).
+// what was found (the habit of gz-plugin's Info checks).
 #pragma once
 
 #include <cstdint>
 
 #include "selfsim/version.hpp"
 
-// Bump whenever PluginManifest, PluginRegistrar, Component or any type crossing the
-// plugin boundary changes layout or meaning.
+// The ABI number covers exactly the kernel's headers, and nothing else:
+//   selfsim/plugin/abi.hpp, plugin.hpp, library.hpp, loader.hpp
+//   selfsim/registry/registry.hpp
+//   selfsim/component/component.hpp, services.hpp, stage.hpp
+//   selfsim/params/param_spec.hpp, params.hpp
+//   selfsim/bus/bus.hpp
+//   selfsim/events/event.hpp, event_log.hpp
+//   selfsim/context/context.hpp, context_error.hpp, context_scope.hpp, context_tree.hpp, value.hpp
+//   selfsim/config/config.hpp, yaml_reader.hpp
+//   selfsim/scheduler/scheduler.hpp, tick_stats.hpp
+//   selfsim/runtime/runtime.hpp, selfsim/control/control_server.hpp
+//   selfsim/util/error.hpp, nearest.hpp, selfsim/log.hpp, selfsim/version.hpp
+// Bump it whenever one of them changes a layout or a meaning that crosses the plugin
+// boundary. The systems' headers (systems/<name>/include) are not ABI: a plugin links the
+// system libraries it uses, which are versioned with selfsim itself, and the loader
+// refuses a plugin built against another selfsim major.minor.
 //   2: PluginRegistrar collects percept kinds; TypeInfo gained factory_with_registry;
 //      PluginInfo lists percept_kinds; TickContext carries the stop flag; VirtualWorld
 //      gained robot_bodies().
-#define SELFSIM_PLUGIN_ABI_VERSION 2u
+//   3: percept kinds became extensions (ExtensionInfo, PluginRegistrar::add_extension,
+//      PluginInfo::extensions); the kernel includes no system header.
+#define SELFSIM_PLUGIN_ABI_VERSION 3u
 #define SELFSIM_PLUGIN_ENTRY_SYMBOL "selfsim_plugin_entry"
 
 #if defined(__clang__)

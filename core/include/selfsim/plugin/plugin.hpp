@@ -9,16 +9,18 @@
 //                         {selfsim::ParamSpec::Double("hz", 1.0, "Frequency").range(0, 100)});
 //   }
 //
-// A plugin may also add percept kinds to every percept tree (`kind: pressure` in a tree
+// A plugin may also add extensions that a system builds from, through that system's
+// helper; for example a percept kind for every percept tree (`kind: pressure` in a tree
 // file; see plugins/perception/README.md):
 //
-//     registrar.add_percept_kind("percept.pressure", "pad pressure {full: newtons}",
-//                                [](const std::string& name, const selfsim::perception_system::PerceptParams& p) {
-//                                  return std::make_unique<Pressure>(name, p.number("full", 10.0));
-//                                });
+//     #include "selfsim/perception_system/percept_kind.hpp"
+//     selfsim::perception_system::add_percept_kind(registrar, "percept.pressure", "pad pressure {full: newtons}",
+//         [](const std::string& name, const selfsim::perception_system::PerceptParams& p) {
+//           return std::make_unique<Pressure>(name, p.number("full", 10.0));
+//         });
 //
-// The body runs when the plugin is loaded. If it throws, or registers a type or percept
-// kind name that already exists, nothing it registered is kept.
+// The body runs when the plugin is loaded. If it throws, or registers a type or extension
+// name that already exists, nothing it registered is kept.
 #pragma once
 
 #include "selfsim/component/component.hpp"

@@ -1,11 +1,14 @@
 // The component registry: every type a plugin provides, keyed by a role-namespaced name
 // (`sensor.virtual_human`, `percept.tree`, `actions.buttons`...), with its parameter
-// schema and factory; and every percept kind a plugin adds to the percept trees
-// (`percept.pressure`, written `kind: pressure` in a tree file). Types and kinds share
-// one namespace. A registered type or kind holds the library it came from, and so does
-// every component or percept made from it: a plugin's code is never unloaded while in use.
+// schema and factory; and every extension a plugin adds for a system to build from (a
+// percept kind, `percept.pressure`, that the Perception System's trees use as
+// `kind: pressure`). Types and extensions share one namespace. A registered type or
+// extension holds the library it came from, and so does every component or object made
+// from it: a plugin's code is never unloaded while in use. The registry knows no system:
+// an extension's factory is the system's own type, carried here as std::any.
 #pragma once
 
+#include <any>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -16,7 +19,6 @@
 
 #include "selfsim/component/component.hpp"
 #include "selfsim/params/param_spec.hpp"
-#include "selfsim/perception_system/percept_factory.hpp"
 
 namespace selfsim {
 
@@ -30,8 +32,9 @@ class Registry;
 
 using ComponentFactory = std::function<std::unique_ptr<Component>(const ComponentArgs&)>;
 // A factory that also sees the registry it was called through, for a type built from what
-// other plugins registered (percept.tree and the percept kinds). The registry must not be
-// kept beyond the call: take what is needed from it (the kinds, which hold their libraries).
+// other plugins registered (percept.tree and the percept kinds, which are extensions).
+// The registry must not be kept beyond the call: take what is needed from it (the
+// extensions, which hold their libraries).
 using RegistryComponentFactory = std::function<std::unique_ptr<Component>(const ComponentArgs&, const Registry&)>;
 
 struct TypeInfo {
@@ -48,20 +51,27 @@ struct TypeInfo {
   [[nodiscard]] const ParamSpec* find_param(const std::string& param) const;
 };
 
-// A percept kind a plugin adds to every percept tree. Its name is `percept.KIND`; a tree
-// file writes `kind: KIND`. The builder reads the node's parameters (PerceptParams, whose
-// errors name file:line:column) and returns the percept.
-struct PerceptKindInfo {
-  std::string name;     // "percept.KIND"
-  std::string summary;  // one line, with its parameters
-  perception_system::PerceptFactory::Builder build;
+// Something other than a component type that a plugin adds for a system to build from,
+// such as a percept kind (perception_system::add_percept_kind). `point` names the
+// extension point in words ("percept kind") for messages and listings; `name` is
+// "PREFIX.NAME" (letters, digits and '_'), in the types' namespace; `factory` is the
+// system's own factory type, which only that system reads back (std::any_cast);
+// `usage` says how a config uses it, for messages ("'kind: pressure' in a percept.tree's
+// tree"); `params` is its schema where the system has one.
+struct ExtensionInfo {
+  std::string point;
+  std::string name;
+  std::string summary;  // one line
+  std::any factory;
+  std::string usage = {};
+  std::vector<ParamSpec> params = {};
 
-  // What a tree file writes: "pressure" for "percept.pressure".
-  [[nodiscard]] std::string kind() const { return name.substr(name.find('.') + 1); }
+  // The part after the prefix: "pressure" for "percept.pressure".
+  [[nodiscard]] std::string short_name() const { return name.substr(name.find('.') + 1); }
 };
 
-// What a plugin's register function sees; collects types and percept kinds until the
-// loader commits them.
+// What a plugin's register function sees; collects types and extensions until the loader
+// commits them.
 class PluginRegistrar {
  public:
   void add(TypeInfo info);
@@ -83,18 +93,16 @@ class PluginRegistrar {
     add(std::move(info));
   }
 
-  // A percept kind, named `percept.KIND` (KIND: letters, digits, '_'), e.g.
-  //   registrar.add_percept_kind("percept.pressure", "pressure on a pad {full: newtons}",
-  //       [](const std::string& name, const PerceptParams& p) { return std::make_unique<Pressure>(name, ...); });
-  void add_percept_kind(PerceptKindInfo info);
-  void add_percept_kind(std::string name, std::string summary, perception_system::PerceptFactory::Builder build);
+  // An extension for a system (systems wrap this in a typed helper, e.g.
+  // perception_system::add_percept_kind(registrar, "percept.pressure", summary, builder)).
+  void add_extension(ExtensionInfo info);
 
   [[nodiscard]] std::vector<TypeInfo>& types() { return types_; }
-  [[nodiscard]] std::vector<PerceptKindInfo>& percept_kinds() { return percept_kinds_; }
+  [[nodiscard]] std::vector<ExtensionInfo>& extensions() { return extensions_; }
 
  private:
   std::vector<TypeInfo> types_;
-  std::vector<PerceptKindInfo> percept_kinds_;
+  std::vector<ExtensionInfo> extensions_;
 };
 
 // Where a type came from.
@@ -105,7 +113,7 @@ struct PluginInfo {
   std::string compiler;
   std::string selfsim_version;
   std::vector<std::string> types;
-  std::vector<std::string> percept_kinds = {};  // "percept.KIND" names
+  std::vector<std::string> extensions = {};  // their names, e.g. "percept.pressure"
 };
 
 struct RegisteredType {
@@ -115,10 +123,10 @@ struct RegisteredType {
   PluginInfo plugin;
 };
 
-struct RegisteredPerceptKind {
-  // First, so it is destroyed last: `info.build` is code inside the library.
+struct RegisteredExtension {
+  // First, so it is destroyed last: `info.factory` is code inside the library.
   std::shared_ptr<const Library> library;
-  PerceptKindInfo info;
+  ExtensionInfo info;
   PluginInfo plugin;
 };
 
@@ -128,11 +136,11 @@ class Registry {
   Registry(const Registry&) = delete;
   Registry& operator=(const Registry&) = delete;
 
-  // Adds all of `types` and `percept_kinds` or none: throws selfsim::Error (registry
-  // unchanged) on a bad name, or a name that exists already as a type or a kind (or is one
-  // of the core's standard percept kinds), naming the plugin and the name.
+  // Adds all of `types` and `extensions` or none: throws selfsim::Error (registry
+  // unchanged) on a bad name, or a name that exists already as a type or an extension,
+  // naming the plugin and the name.
   void commit(PluginInfo plugin, std::shared_ptr<const Library> library, std::vector<TypeInfo> types,
-              std::vector<PerceptKindInfo> percept_kinds = {});
+              std::vector<ExtensionInfo> extensions = {});
 
   [[nodiscard]] std::shared_ptr<const RegisteredType> find(const std::string& type) const;
   [[nodiscard]] std::vector<std::shared_ptr<const RegisteredType>> types() const;  // sorted by name
@@ -141,10 +149,12 @@ class Registry {
   [[nodiscard]] std::optional<PluginInfo> find_plugin(const std::string& name) const;
   [[nodiscard]] std::size_t size() const;  // the number of component types
 
-  // Percept kinds by their full name, "percept.pressure".
-  [[nodiscard]] std::shared_ptr<const RegisteredPerceptKind> find_percept_kind(const std::string& name) const;
-  [[nodiscard]] std::vector<std::shared_ptr<const RegisteredPerceptKind>> percept_kinds() const;  // sorted by name
-  [[nodiscard]] std::vector<std::string> percept_kind_names() const;
+  // Extensions by their full name, "percept.pressure"; all of them, or those of one point
+  // ("percept kind"), sorted by name.
+  [[nodiscard]] std::shared_ptr<const RegisteredExtension> find_extension(const std::string& name) const;
+  [[nodiscard]] std::vector<std::shared_ptr<const RegisteredExtension>> extensions() const;
+  [[nodiscard]] std::vector<std::shared_ptr<const RegisteredExtension>> extensions(const std::string& point) const;
+  [[nodiscard]] std::vector<std::string> extension_names() const;
 
   // Makes a component; the result keeps its plugin loaded. Throws selfsim::Error naming the
   // component, its type and plugin if the type is unknown or the factory throws.
@@ -153,7 +163,7 @@ class Registry {
  private:
   mutable std::shared_mutex mutex_;
   std::vector<std::shared_ptr<const RegisteredType>> types_;
-  std::vector<std::shared_ptr<const RegisteredPerceptKind>> percept_kinds_;
+  std::vector<std::shared_ptr<const RegisteredExtension>> extensions_;
   std::vector<PluginInfo> plugins_;
 };
 

@@ -1,5 +1,5 @@
-// The scheduler: runs components at a fixed rate in the ordered stages of DESIGN
-// section 2 (sense ... actuate), on a simulated clock (as fast as possible,
+// The scheduler: runs components at a fixed rate in the ordered stages of stage.hpp
+// (sense ... actuate), on a simulated clock (as fast as possible,
 // deterministic) or the real clock (sleeps to each deadline, counts overruns and
 // jitter). A component that throws is isolated and reported; if it is on the motor
 // path, every motor-path component is told to hold its last safe pose. Components

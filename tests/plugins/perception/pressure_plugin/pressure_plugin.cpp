@@ -7,6 +7,7 @@
 #include <string>
 
 #include "selfsim/perception_system/percept_datum.hpp"
+#include "selfsim/perception_system/percept_kind.hpp"
 #include "selfsim/plugin/plugin.hpp"
 
 namespace {
@@ -80,7 +81,7 @@ class CollectionProbe final : public selfsim::Component {
 }  // namespace
 
 SELFSIM_PLUGIN(perception_test_pressure, "1.0.0") {
-  registrar.add_percept_kind("percept.pressure", "pad pressure over a full scale {full: newtons > 0, default 10}",
+  selfsim::perception_system::add_percept_kind(registrar, "percept.pressure", "pad pressure over a full scale {full: newtons > 0, default 10}",
                              [](const std::string& name, const ps::PerceptParams& p) {
                                const double full = p.number("full", 10.0);
                                if (full <= 0.0) p.fail("full", "'full' must be > 0");

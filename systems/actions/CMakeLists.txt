@@ -1,0 +1,2 @@
+# The Action System (tuples, groups) and Segmentable Actions (conditions, segments, executive).
+selfsim_add_system(actions)

@@ -1,0 +1,2 @@
+# Motion capture: BVH clips, mocap and face frames, suit mappings.
+selfsim_add_system(mocap)

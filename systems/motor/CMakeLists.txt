@@ -1,0 +1,2 @@
+# The Motor System: pose graph, blended poses, movement player, upsampler, UDP protocol (CRC-32 from zlib).
+selfsim_add_system(motor DEPENDS selfsim::guard selfsim::robot PRIVATE_LINK yaml-cpp ZLIB::ZLIB)

@@ -1,5 +1,0 @@
-# test_core_guard (label core:guard): the collision guard, and `selfsim guard` run as a
-# user runs it. Its own CMakeLists.txt for the path of its data folder.
-file(GLOB guard_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-selfsim_add_gtest(test_core_guard "core:guard" ${guard_test_sources})
-target_compile_definitions(test_core_guard PRIVATE GUARD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
