@@ -1,11 +1,13 @@
 # selfsim_target_warnings(TARGET): the project's one warning set, for every target of the
-# tree (kernel, systems, apps, plugins, tests, benchmarks). SELFSIM_WERROR (CI sets it)
-# turns the warnings into errors.
+# tree (kernel, systems, apps, plugins, tests, benchmarks). SELFSIM_WERROR turns the
+# warnings into errors (cmake --preset release -DSELFSIM_WERROR=ON).
 option(SELFSIM_WERROR "Treat the project's warnings as errors" OFF)
 
 function(selfsim_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
-    # GCC 12 warns falsely about "literal" + std::string (GCC bug 105651).
-    $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-stringop-overflow -Wno-restrict>
+    # C++20 designated initializers leave the members they omit at their defaults, on purpose.
+    -Wno-missing-field-initializers
+    # GCC 12 warns falsely about "literal" + std::string (GCC bugs 105651, 105329).
+    $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-stringop-overflow -Wno-restrict -Wno-array-bounds>
     $<$<BOOL:${SELFSIM_WERROR}>:-Werror>)
 endfunction()
