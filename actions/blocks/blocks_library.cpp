@@ -51,20 +51,21 @@ sa::ActionLibrary blocks_library(double tolerance, double spacing, double radius
         }
         return selfsim::Value{ObjectRef{b->id}};
       });
-  Binding free_place = Binding::computed(
-      "destination", "a free place beside destination",
-      [tolerance, spacing](const Context& parent, const sa::WorldView& w, std::string& why) -> std::optional<selfsim::Value> {
-        const auto place = parent.get<Eigen::Vector3d>("destination");
-        for (int k = 1; k <= 20; ++k) {
-          for (const Eigen::Vector3d dir : {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(1, 0, 0),
-                                            Eigen::Vector3d(-1, 0, 0)}) {
-            const Eigen::Vector3d candidate = place + dir * spacing * k;
-            if (block_on(w, candidate, "", tolerance) == nullptr) return selfsim::Value{candidate};
-          }
-        }
-        why = "no free place within 20 spacings";
-        return std::nullopt;
-      });
+  Binding free_place =
+      Binding::computed("destination", "a free place beside destination",
+                        [tolerance, spacing](const Context& parent, const sa::WorldView& w,
+                                             std::string& why) -> std::optional<selfsim::Value> {
+                          const auto place = parent.get<Eigen::Vector3d>("destination");
+                          for (int k = 1; k <= 20; ++k) {
+                            for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0),
+                                                               Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0)}) {
+                              const Eigen::Vector3d candidate = place + dir * spacing * k;
+                              if (block_on(w, candidate, "", tolerance) == nullptr) return selfsim::Value{candidate};
+                            }
+                          }
+                          why = "no free place within 20 spacings";
+                          return std::nullopt;
+                        });
   auto block_clear = std::make_shared<sa::PredicateCondition>(
       sa::Condition::Spec{"block_clear", {"destination"}, {"move_block"}, {in_the_way, free_place}},
       [tolerance](const Context& c, const sa::WorldView& w) {
@@ -74,31 +75,35 @@ sa::ActionLibrary blocks_library(double tolerance, double spacing, double radius
         return block_on(w, *place, self ? self->id : "", tolerance) == nullptr;
       });
   auto move_block = std::make_shared<sa::MotionSegment>(
-      sa::ActionSegment::Spec{"move_block", "block_at", {"block_clear"}, {},
-                              std::make_shared<sa::NearestToHand>("block", radius)},
-      sa::MotionSpec{.motion = "move_block", .target_key = "target", .target_class = "block",
-                     .position_key = "destination"});
+      sa::ActionSegment::Spec{
+          "move_block", "block_at", {"block_clear"}, {}, std::make_shared<sa::NearestToHand>("block", radius)},
+      sa::MotionSpec{
+          .motion = "move_block", .target_key = "target", .target_class = "block", .position_key = "destination"});
   return sa::ActionLibrary{"blocks", {block_at, block_clear}, {move_block}};
 }
 
 class BlocksLibrary final : public sa::ActionLibraryComponent {
  public:
   explicit BlocksLibrary(const selfsim::ComponentArgs& args)
-      : ActionLibraryComponent(args, blocks_library(args.params.get_double("tolerance"), args.params.get_double("spacing"),
-                                                    args.params.get_double("hand_radius"))) {}
+      : ActionLibraryComponent(args,
+                               blocks_library(args.params.get_double("tolerance"), args.params.get_double("spacing"),
+                                              args.params.get_double("hand_radius"))) {}
 };
 
 std::vector<selfsim::ParamSpec> params() {
   auto list = sa::ActionLibraryComponent::common_params();
-  list.push_back(selfsim::ParamSpec::Double("tolerance", 0.05, "A block this near (m) a place is on it").range(0.001, 1.0));
-  list.push_back(selfsim::ParamSpec::Double("spacing", 0.1, "Step (m) when looking for a free place").range(0.001, 1.0));
-  list.push_back(selfsim::ParamSpec::Double("hand_radius", 0.15, "Context generator: how near the hand (m)").range(0.0, 2.0));
+  list.push_back(
+      selfsim::ParamSpec::Double("tolerance", 0.05, "A block this near (m) a place is on it").range(0.001, 1.0));
+  list.push_back(
+      selfsim::ParamSpec::Double("spacing", 0.1, "Step (m) when looking for a free place").range(0.001, 1.0));
+  list.push_back(
+      selfsim::ParamSpec::Double("hand_radius", 0.15, "Context generator: how near the hand (m)").range(0.0, 2.0));
   return list;
 }
 
 }  // namespace
 
 SELFSIM_PLUGIN(actions_blocks, "1.0.0") {
-  registrar.add<BlocksLibrary>("actions.blocks", "Block moving: block_at, block_clear, move_block (nested in a sub-context)",
-                               params());
+  registrar.add<BlocksLibrary>("actions.blocks",
+                               "Block moving: block_at, block_clear, move_block (nested in a sub-context)", params());
 }

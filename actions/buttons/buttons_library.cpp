@@ -21,12 +21,11 @@ const sa::WorldObject* object_at(const selfsim::Context& context, const sa::Worl
 
 sa::ActionLibrary buttons_library(double radius) {
   using selfsim::segmentable_actions::Binding;
-  auto button_on = std::make_shared<sa::PredicateCondition>(
-      sa::Condition::Spec{"button_on", {"target"}, {}, {}},
-      [](const selfsim::Context& c, const sa::WorldView& w) {
-        const sa::WorldObject* b = object_at(c, w, "target");
-        return b != nullptr && b->flag("lit");
-      });
+  auto button_on = std::make_shared<sa::PredicateCondition>(sa::Condition::Spec{"button_on", {"target"}, {}, {}},
+                                                            [](const selfsim::Context& c, const sa::WorldView& w) {
+                                                              const sa::WorldObject* b = object_at(c, w, "target");
+                                                              return b != nullptr && b->flag("lit");
+                                                            });
   auto button_unlocked = std::make_shared<sa::PredicateCondition>(
       sa::Condition::Spec{"button_unlocked",
                           {"target"},
@@ -37,12 +36,12 @@ sa::ActionLibrary buttons_library(double radius) {
         return b != nullptr && !b->flag("locked");
       });
   auto push_button = std::make_shared<sa::MotionSegment>(
-      sa::ActionSegment::Spec{"push_button", "button_on", {"button_unlocked"}, {},
-                              std::make_shared<sa::NearestToHand>("button", radius)},
+      sa::ActionSegment::Spec{
+          "push_button", "button_on", {"button_unlocked"}, {}, std::make_shared<sa::NearestToHand>("button", radius)},
       sa::MotionSpec{.motion = "push", .target_key = "target", .target_class = "button"});
   auto unlock_button = std::make_shared<sa::MotionSegment>(
-      sa::ActionSegment::Spec{"unlock_button", "button_unlocked", {}, {},
-                              std::make_shared<sa::NearestToHand>("lock", radius)},
+      sa::ActionSegment::Spec{
+          "unlock_button", "button_unlocked", {}, {}, std::make_shared<sa::NearestToHand>("lock", radius)},
       sa::MotionSpec{.motion = "push", .target_key = "target", .target_class = "lock"});
   return sa::ActionLibrary{"buttons", {button_on, button_unlocked}, {push_button, unlock_button}};
 }
@@ -64,6 +63,6 @@ std::vector<selfsim::ParamSpec> params() {
 }  // namespace
 
 SELFSIM_PLUGIN(actions_buttons, "1.0.0") {
-  registrar.add<ButtonsLibrary>("actions.buttons", "Button actions: button_on, button_unlocked, push_button, unlock_button",
-                                params());
+  registrar.add<ButtonsLibrary>("actions.buttons",
+                                "Button actions: button_on, button_unlocked, push_button, unlock_button", params());
 }

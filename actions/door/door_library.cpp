@@ -33,14 +33,14 @@ sa::ActionLibrary door_library(double radius) {
   auto holding_key = std::make_shared<sa::PredicateCondition>(sa::Condition::Spec{"holding_key", {"target"}, {}, {}},
                                                               flag_of_target("held", true));
   auto open_door = std::make_shared<sa::MotionSegment>(
-      sa::ActionSegment::Spec{"open_door", "door_open", {"door_unlocked"}, {},
-                              std::make_shared<sa::NearestToHand>("door", radius)},
+      sa::ActionSegment::Spec{
+          "open_door", "door_open", {"door_unlocked"}, {}, std::make_shared<sa::NearestToHand>("door", radius)},
       sa::MotionSpec{.motion = "open", .target_key = "target", .target_class = "door"});
   auto unlock_door = std::make_shared<sa::MotionSegment>(
-      sa::ActionSegment::Spec{"unlock_door", "door_unlocked", {"holding_key"}, {},
-                              std::make_shared<sa::NearestToHand>("door", radius)},
-      sa::MotionSpec{.motion = "unlock", .target_key = "door", .target_class = "door",
-                     .parameter_keys = {{"key", "target"}}});
+      sa::ActionSegment::Spec{
+          "unlock_door", "door_unlocked", {"holding_key"}, {}, std::make_shared<sa::NearestToHand>("door", radius)},
+      sa::MotionSpec{
+          .motion = "unlock", .target_key = "door", .target_class = "door", .parameter_keys = {{"key", "target"}}});
   auto pick_up_key = std::make_shared<sa::MotionSegment>(
       sa::ActionSegment::Spec{"pick_up_key", "holding_key", {}, {}, std::make_shared<sa::NearestToHand>("key", radius)},
       sa::MotionSpec{.motion = "pick_up", .target_key = "target", .target_class = "key"});
@@ -55,13 +55,14 @@ class DoorLibrary final : public sa::ActionLibraryComponent {
 
 std::vector<selfsim::ParamSpec> params() {
   auto list = sa::ActionLibraryComponent::common_params();
-  list.push_back(selfsim::ParamSpec::Double("hand_radius", 0.3, "Context generators: how near the hand (m)")
-                     .range(0.0, 3.0));
+  list.push_back(
+      selfsim::ParamSpec::Double("hand_radius", 0.3, "Context generators: how near the hand (m)").range(0.0, 3.0));
   return list;
 }
 
 }  // namespace
 
 SELFSIM_PLUGIN(actions_door, "1.0.0") {
-  registrar.add<DoorLibrary>("actions.door", "The Door Open hierarchy: door_open, door_unlocked, holding_key", params());
+  registrar.add<DoorLibrary>("actions.door", "The Door Open hierarchy: door_open, door_unlocked, holding_key",
+                             params());
 }

@@ -37,7 +37,7 @@ thread_local const SourceMarks* current_marks = nullptr;
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
   if (current_marks != nullptr && where.rfind(current_marks->file, 0) == 0) {
     const std::string path = where.substr(current_marks->file.size());
-    for (std::string p = path;; ) {
+    for (std::string p = path;;) {
       if (auto it = current_marks->at.find(p); it != current_marks->at.end()) {
         throw sa::SegmentableActionsError(current_marks->file + ":" + std::to_string(it->second.first) + ":" +
                                           std::to_string(it->second.second) + ": " + what +
@@ -63,7 +63,8 @@ class MarksScope {
 // --- YAML to JSON (the config hands inline libraries over as JSON already) ---------------
 
 json to_json(const YAML::Node& node, SourceMarks* marks = nullptr, const std::string& path = {}) {
-  if (marks != nullptr && !node.Mark().is_null()) marks->at.emplace(path, std::pair{node.Mark().line + 1, node.Mark().column + 1});
+  if (marks != nullptr && !node.Mark().is_null())
+    marks->at.emplace(path, std::pair{node.Mark().line + 1, node.Mark().column + 1});
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       json out = json::object();
@@ -173,7 +174,8 @@ Predicate predicate(const json& node, const std::string& where) {
       const sa::WorldObject* o = object_at(c, w, key);
       if (o == nullptr) return false;
       const Value* v = o->property(property);
-      if (v == nullptr) return std::holds_alternative<bool>(wanted) && !std::get<bool>(wanted);  // a missing flag is false
+      if (v == nullptr)
+        return std::holds_alternative<bool>(wanted) && !std::get<bool>(wanted);  // a missing flag is false
       return *v == wanted;
     };
   }
@@ -224,12 +226,15 @@ std::shared_ptr<const sa::ContextGenerator> generator(const json& node, const st
   check_keys(node, where, {"nearest_to_hand", "pointed_at", "within_reach", "radius", "max_angle", "key"});
   const std::string key = string_at(node, "key", where, "target");
   if (node.contains("nearest_to_hand")) {
-    return std::make_shared<sa::NearestToHand>(string_at(node, "nearest_to_hand", where), number_at(node, "radius", where, 0.15), key);
+    return std::make_shared<sa::NearestToHand>(string_at(node, "nearest_to_hand", where),
+                                               number_at(node, "radius", where, 0.15), key);
   }
   if (node.contains("pointed_at")) {
-    return std::make_shared<sa::PointedAt>(string_at(node, "pointed_at", where), number_at(node, "max_angle", where, 0.2), key);
+    return std::make_shared<sa::PointedAt>(string_at(node, "pointed_at", where),
+                                           number_at(node, "max_angle", where, 0.2), key);
   }
-  if (node.contains("within_reach")) return std::make_shared<sa::WithinReach>(string_at(node, "within_reach", where), key);
+  if (node.contains("within_reach"))
+    return std::make_shared<sa::WithinReach>(string_at(node, "within_reach", where), key);
   fail(where, "expected one of nearest_to_hand, pointed_at, within_reach");
 }
 
@@ -245,7 +250,9 @@ class YamlCondition final : public sa::Condition {
 class YamlSegment final : public sa::MotionSegment {
  public:
   YamlSegment(Spec spec, sa::MotionSpec motion, Predicate requires_, std::string requires_text)
-      : MotionSegment(std::move(spec), std::move(motion)), requires_(std::move(requires_)), text_(std::move(requires_text)) {}
+      : MotionSegment(std::move(spec), std::move(motion)),
+        requires_(std::move(requires_)),
+        text_(std::move(requires_text)) {}
   std::optional<std::string> cannot_finish(const Context& c, const sa::WorldView& w) const override {
     if (auto why = MotionSegment::cannot_finish(c, w)) return why;
     if (requires_ && !requires_(c, w)) return "its requirement " + text_ + " does not hold";
@@ -268,19 +275,22 @@ sa::ActionLibrary parse_library(const json& doc, const std::string& where, const
       if (!node.contains("met")) fail(at, "a condition needs 'met' (its evaluator)");
       sa::Condition::Spec spec{name, strings_at(node, "parameters", at), strings_at(node, "segments", at),
                                bindings(node.value("sub_context", json()), at + ".sub_context")};
-      library.conditions.push_back(std::make_shared<YamlCondition>(std::move(spec), predicate(node["met"], at + ".met")));
+      library.conditions.push_back(
+          std::make_shared<YamlCondition>(std::move(spec), predicate(node["met"], at + ".met")));
     }
   }
   if (doc.contains("segments")) {
     if (!doc["segments"].is_object()) fail(where + ".segments", "expected a mapping of name: segment");
     for (const auto& [name, node] : doc["segments"].items()) {
       const std::string at = where + ".segments." + name;
-      check_keys(node, at, {"goal", "motion", "target", "target_class", "position", "parameters", "preconditions",
-                            "requires", "context_generator", "timeout_ticks"});
+      check_keys(node, at,
+                 {"goal", "motion", "target", "target_class", "position", "parameters", "preconditions", "requires",
+                  "context_generator", "timeout_ticks"});
       sa::MotionSpec motion;
       motion.motion = string_at(node, "motion", at);
       if (motion.motion.empty()) fail(at, "a segment needs 'motion'");
-      motion.target_key = node.contains("target") && node["target"].is_null() ? "" : string_at(node, "target", at, "target");
+      motion.target_key =
+          node.contains("target") && node["target"].is_null() ? "" : string_at(node, "target", at, "target");
       motion.target_class = string_at(node, "target_class", at);
       motion.position_key = string_at(node, "position", at);
       if (node.contains("parameters")) {
@@ -290,7 +300,8 @@ sa::ActionLibrary parse_library(const json& doc, const std::string& where, const
           motion.parameter_keys.emplace_back(param, key.get<std::string>());
         }
       }
-      if (node.contains("timeout_ticks")) motion.timeout_ticks = static_cast<std::uint64_t>(number_at(node, "timeout_ticks", at, 0));
+      if (node.contains("timeout_ticks"))
+        motion.timeout_ticks = static_cast<std::uint64_t>(number_at(node, "timeout_ticks", at, 0));
       std::vector<sa::Precondition> preconditions;
       if (node.contains("preconditions")) {
         if (!node["preconditions"].is_array()) fail(at + ".preconditions", "expected a list");
@@ -311,10 +322,13 @@ sa::ActionLibrary parse_library(const json& doc, const std::string& where, const
         requires_ = predicate(node["requires"], at + ".requires");
         requires_text = node["requires"].dump();
       }
-      sa::ActionSegment::Spec spec{name, string_at(node, "goal", at), std::move(preconditions), {},
+      sa::ActionSegment::Spec spec{name,
+                                   string_at(node, "goal", at),
+                                   std::move(preconditions),
+                                   {},
                                    generator(node.value("context_generator", json()), at + ".context_generator")};
-      library.segments.push_back(
-          std::make_shared<YamlSegment>(std::move(spec), std::move(motion), std::move(requires_), std::move(requires_text)));
+      library.segments.push_back(std::make_shared<YamlSegment>(std::move(spec), std::move(motion), std::move(requires_),
+                                                               std::move(requires_text)));
     }
   }
   return library;
@@ -327,7 +341,8 @@ sa::ActionLibrary load(const selfsim::ComponentArgs& args) {
   if (file.empty() == (inline_library.is_null() || inline_library.empty())) {
     throw sa::SegmentableActionsError(component + ": give exactly one of 'file' (a YAML action library) and 'library'");
   }
-  if (!inline_library.is_null() && !inline_library.empty()) return parse_library(inline_library, component + ": library", args.name);
+  if (!inline_library.is_null() && !inline_library.empty())
+    return parse_library(inline_library, component + ": library", args.name);
   YAML::Node doc;
   try {
     doc = YAML::LoadFile(file);
@@ -354,6 +369,6 @@ SELFSIM_PLUGIN(actions_yaml, "1.0.0") {
   auto params = sa::ActionLibraryComponent::common_params();
   params.push_back(selfsim::ParamSpec::Path("file", "", "A YAML action library (relative to the config)"));
   params.push_back(selfsim::ParamSpec::Json("library", nullptr, "An action library written inline instead of 'file'"));
-  registrar.add<YamlLibrary>("actions.yaml", "An action library written in YAML: conditions and segments without compiling",
-                             params);
+  registrar.add<YamlLibrary>("actions.yaml",
+                             "An action library written in YAML: conditions and segments without compiling", params);
 }

@@ -123,8 +123,8 @@ void UdpMotorDriver::start() {
         }
         if (decoded.packet.positions.size() != model_->dof()) {
           throw Error(where() + ": the motor server at " + server + " drives " +
-                      std::to_string(decoded.packet.positions.size()) + " joints, but robot model '" +
-                      model_->name() + "' has " + std::to_string(model_->dof()));
+                      std::to_string(decoded.packet.positions.size()) + " joints, but robot model '" + model_->name() +
+                      "' has " + std::to_string(model_->dof()));
         }
         reply = decoded.packet;
         accept_state(decoded, now());
@@ -138,8 +138,8 @@ void UdpMotorDriver::start() {
       if (!last_problem.empty()) message += "; " + last_problem;
       throw Error(message);
     }
-    Eigen::VectorXd measured = Eigen::Map<const Eigen::VectorXd>(reply->positions.data(),
-                                                                 static_cast<Eigen::Index>(reply->positions.size()));
+    Eigen::VectorXd measured =
+        Eigen::Map<const Eigen::VectorXd>(reply->positions.data(), static_cast<Eigen::Index>(reply->positions.size()));
     motor_system::UpsamplerOptions options;
     options.upsample = upsample_;
     upsampler_.emplace(measured, options);
@@ -149,10 +149,10 @@ void UdpMotorDriver::start() {
 
   robot::JointState measured;
   measured.time = 0.0;
-  measured.positions = Eigen::Map<const Eigen::VectorXd>(reply->positions.data(),
-                                                         static_cast<Eigen::Index>(reply->positions.size()));
-  measured.velocities = Eigen::Map<const Eigen::VectorXd>(reply->velocities.data(),
-                                                          static_cast<Eigen::Index>(reply->velocities.size()));
+  measured.positions =
+      Eigen::Map<const Eigen::VectorXd>(reply->positions.data(), static_cast<Eigen::Index>(reply->positions.size()));
+  measured.velocities =
+      Eigen::Map<const Eigen::VectorXd>(reply->velocities.data(), static_cast<Eigen::Index>(reply->velocities.size()));
   measured.command_sequence = reply->status.applied_guard_sequence;
   state_out_.publish(std::move(measured));
   {
@@ -194,8 +194,10 @@ void UdpMotorDriver::send_simple(udp::PacketKind kind, double at) {
     counters_.send_failures++;
     return;
   }
-  if (kind == udp::PacketKind::Hello) counters_.hellos_sent++;
-  else counters_.heartbeats_sent++;
+  if (kind == udp::PacketKind::Hello)
+    counters_.hellos_sent++;
+  else
+    counters_.heartbeats_sent++;
 }
 
 void UdpMotorDriver::send_command(const motor_system::UpsampledPoint& point, double at) {
@@ -233,8 +235,7 @@ bool UdpMotorDriver::accept_state(const udp::DecodeResult& decoded, double at) {
       counters_.stale_states++;
       return false;
     }
-    log().warn("{}: the motor server numbers its states from {} again (restarted?); following it", where(),
-               p.sequence);
+    log().warn("{}: the motor server numbers its states from {} again (restarted?); following it", where(), p.sequence);
   }
   counters_.states_received++;
   const SentCommand& sent = sent_ring_[p.status.applied_sequence % kSentRing];
@@ -343,8 +344,12 @@ nlohmann::json UdpMotorDriver::stats_json() const {
   }
   if (latest_state_) {
     const udp::ControllerStatus& s = latest_state_->packet.status;
-    j["server"] = {{"holding", s.holding()},       {"applied", s.applied}, {"stale", s.stale},
-                   {"duplicates", s.duplicates},   {"gaps", s.gaps},       {"malformed", s.malformed},
+    j["server"] = {{"holding", s.holding()},
+                   {"applied", s.applied},
+                   {"stale", s.stale},
+                   {"duplicates", s.duplicates},
+                   {"gaps", s.gaps},
+                   {"malformed", s.malformed},
                    {"applied_sequence", s.applied_sequence}};
   }
   return j;
@@ -377,7 +382,8 @@ void UdpMotorDriver::tick(TickContext& tick) {
       const udp::Packet& p = latest_state_->packet;
       robot::JointState js;
       js.time = tick.t() - (t_now - latest_state_->received_at);
-      js.positions = Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
+      js.positions =
+          Eigen::Map<const Eigen::VectorXd>(p.positions.data(), static_cast<Eigen::Index>(p.positions.size()));
       js.velocities =
           Eigen::Map<const Eigen::VectorXd>(p.velocities.data(), static_cast<Eigen::Index>(p.velocities.size()));
       js.command_sequence = p.status.applied_guard_sequence;
@@ -392,8 +398,7 @@ void UdpMotorDriver::tick(TickContext& tick) {
   if (state) state_out_.publish(std::move(*state));
   if (refused) {
     const char* reason = motor_system::to_string(refused->second);
-    log().error("{}: refused guarded command {} ({}): {}; holding where the robot is", where(), refused->first,
-                reason,
+    log().error("{}: refused guarded command {} ({}): {}; holding where the robot is", where(), refused->first, reason,
                 refused->second == motor_system::PushResult::Discontinuous
                     ? "it starts from a pose the robot is not at, a jump no guard checked"
                     : "it cannot be played");
@@ -402,8 +407,8 @@ void UdpMotorDriver::tick(TickContext& tick) {
   if (!link_lost_ && silent_s > state_timeout_s_) {
     link_lost_ = true;
     lost_since_ = t_now - silent_s;
-    log().error("{}: no state from the motor server at {}:{} for {}; the controller holds on its own", where(),
-                host_, port_, seconds_text(silent_s));
+    log().error("{}: no state from the motor server at {}:{} for {}; the controller holds on its own", where(), host_,
+                port_, seconds_text(silent_s));
     tick.emit("motor_link_lost", {{"host", host_}, {"port", port_}, {"silent_s", silent_s}});
   } else if (link_lost_ && silent_s <= state_timeout_s_) {
     link_lost_ = false;
@@ -420,9 +425,10 @@ void UdpMotorDriver::tick(TickContext& tick) {
   const double wall_elapsed = t_now - first_tick_->second;
   if (!warned_clock_ && run_elapsed >= 0.5 && run_elapsed > 2.0 * wall_elapsed) {
     warned_clock_ = true;
-    log().error("{}: the run's clock advanced {} in {} of real time; this driver plays commands in real time "
-                "(use `clock: real`), so they pile up and are refused once {} wait",
-                where(), seconds_text(run_elapsed), seconds_text(wall_elapsed), motor_system::UpsamplerOptions{}.max_queued);
+    log().error(
+        "{}: the run's clock advanced {} in {} of real time; this driver plays commands in real time "
+        "(use `clock: real`), so they pile up and are refused once {} wait",
+        where(), seconds_text(run_elapsed), seconds_text(wall_elapsed), motor_system::UpsamplerOptions{}.max_queued);
     tick.emit("udp_motor_not_real_time", {{"run_s", run_elapsed}, {"wall_s", wall_elapsed}});
   }
 }

@@ -53,14 +53,14 @@ class UdpMotorDriver final : public Component {
     std::uint64_t heartbeats_sent = 0;
     std::uint64_t hellos_sent = 0;
     std::uint64_t send_failures = 0;
-    std::uint64_t refused_by_host = 0;   // ICMP: nothing listens on the server's port
+    std::uint64_t refused_by_host = 0;  // ICMP: nothing listens on the server's port
     std::uint64_t states_received = 0;
-    std::uint64_t stale_states = 0;      // older than the newest state (reordered, duplicated)
+    std::uint64_t stale_states = 0;  // older than the newest state (reordered, duplicated)
     std::uint64_t wrong_joint_states = 0;
     std::uint64_t unexpected_kind = 0;
     std::map<std::string, std::uint64_t> malformed;  // by udp::to_string(PacketError)
-    std::uint64_t late_sends = 0;        // points sent more than one sample period after due
-    std::uint64_t rtt_count = 0;         // command -> state round trips measured
+    std::uint64_t late_sends = 0;                    // points sent more than one sample period after due
+    std::uint64_t rtt_count = 0;                     // command -> state round trips measured
     double rtt_sum_s = 0.0;
     double rtt_max_s = 0.0;
   };

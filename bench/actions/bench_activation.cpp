@@ -39,8 +39,9 @@ std::shared_ptr<const sa::Condition> never_met(std::string name) {
 
 std::shared_ptr<const sa::ActionSegment> push(std::string name, std::string goal, std::vector<sa::Precondition> pre,
                                               const char* target_class = "button") {
-  return std::make_shared<sa::MotionSegment>(sa::ActionSegment::Spec{std::move(name), std::move(goal), std::move(pre), {}, nullptr},
-                                             sa::MotionSpec{.motion = "push", .target_class = target_class});
+  return std::make_shared<sa::MotionSegment>(
+      sa::ActionSegment::Spec{std::move(name), std::move(goal), std::move(pre), {}, nullptr},
+      sa::MotionSpec{.motion = "push", .target_class = target_class});
 }
 
 sa::ActionLibrary chain(int n) {
@@ -56,7 +57,8 @@ sa::ActionLibrary chain(int n) {
 
 sa::ActionLibrary wide(int n) {
   sa::ActionLibrary lib{"wide", {never_met("c0")}, {}};
-  for (int i = 0; i < n; ++i) lib.segments.push_back(push("s" + std::to_string(i), "c0", {}, i + 1 < n ? "lock" : "button"));
+  for (int i = 0; i < n; ++i)
+    lib.segments.push_back(push("s" + std::to_string(i), "c0", {}, i + 1 < n ? "lock" : "button"));
   return lib;
 }
 
@@ -88,7 +90,7 @@ void first_motion(benchmark::State& state, sa::ActionLibrary (*make)(int)) {
   for (auto _ : state) {
     const std::uint64_t before = world->requests;
     const auto id = executive.activate("c0", *robot, {{"target", Value{ObjectRef{"b"}}}});
-    executive.tick();  // plans down to the first motion and requests it
+    executive.tick();     // plans down to the first motion and requests it
     state.PauseTiming();  // tearing the activation down is not part of choosing the motion
     if (world->requests != before + 1) state.SkipWithError("no motion was requested");
     executive.cancel(id);

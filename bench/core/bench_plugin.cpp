@@ -59,15 +59,15 @@ class Sink final : public selfsim::Component {
 }  // namespace
 
 BENCH_DECLARE_PLUGIN(BENCH_PLUGIN_NAME, "1.0.0") {
-  registrar.add<Source>(type_name("sensor", "source"), "Benchmark source (never run)",
-                        {ParamSpec::String("channel", "bench.signal", "Bus channel"),
-                         ParamSpec::Double("rate_hz", 100.0, "Rate").range(0.0, 10000.0),
-                         ParamSpec::Int("seed", 7, "Seed")});
-  registrar.add<Filter>(type_name("percept", "filter"), "Benchmark filter (never run)",
-                        {ParamSpec::String("input", "bench.signal", "Bus channel to read"),
-                         ParamSpec::Double("gain", 0.5, "Gain").range(0.0, 1.0),
-                         ParamSpec::Bool("enabled", true, "Whether it filters"),
-                         ParamSpec::String("mode", "low", "Filter mode").one_of({"low", "high", "band"})});
+  registrar.add<Source>(
+      type_name("sensor", "source"), "Benchmark source (never run)",
+      {ParamSpec::String("channel", "bench.signal", "Bus channel"),
+       ParamSpec::Double("rate_hz", 100.0, "Rate").range(0.0, 10000.0), ParamSpec::Int("seed", 7, "Seed")});
+  registrar.add<Filter>(
+      type_name("percept", "filter"), "Benchmark filter (never run)",
+      {ParamSpec::String("input", "bench.signal", "Bus channel to read"),
+       ParamSpec::Double("gain", 0.5, "Gain").range(0.0, 1.0), ParamSpec::Bool("enabled", true, "Whether it filters"),
+       ParamSpec::String("mode", "low", "Filter mode").one_of({"low", "high", "band"})});
   registrar.add<Sink>(type_name("actuator", "sink"), "Benchmark sink (never run)",
                       {ParamSpec::String("input", "bench.filtered", "Bus channel to read"),
                        ParamSpec::Double("limit", 1.0, "Limit").at_least(0.0)});

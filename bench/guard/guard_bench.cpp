@@ -5,10 +5,10 @@
 // verdicts (random and collision-free poses, margin 0: true contact, as FCL checks).
 #include <benchmark/benchmark.h>
 
+#include <fcl/fcl.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fcl/fcl.h>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -34,7 +34,8 @@ class FclChecker {
     const auto& bodies = guard.bodies();
     const auto& links = model.links();
     allowed_.assign(bodies.size() * bodies.size(), 1);
-    for (const auto& [a, b] : guard.checked_self_pairs()) allowed_[a * bodies.size() + b] = allowed_[b * bodies.size() + a] = 0;
+    for (const auto& [a, b] : guard.checked_self_pairs())
+      allowed_[a * bodies.size() + b] = allowed_[b * bodies.size() + a] = 0;
     n_ = bodies.size();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const auto& geom = links[bodies[i].link].collisions[bodies[i].geometry];
@@ -218,32 +219,40 @@ std::vector<std::unique_ptr<Robot>> robots;
 void register_robot(Robot& r) {
   auto add = [&](const std::string& workload, const std::string& checker, auto body, std::size_t n) {
     const std::string key = r.name + "/" + workload + "/" + checker;
-    benchmark::RegisterBenchmark(key.c_str(), [key, body, n](benchmark::State& state) {
-      std::vector<double> us;
-      us.reserve(n);
-      std::size_t i = 0;
-      for (auto _ : state) {
-        const auto t0 = Clock::now();
-        body(i % n);
-        us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-        ++i;
-      }
-      record(state, key, us);
-    })->Iterations(static_cast<benchmark::IterationCount>(n))->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(key.c_str(),
+                                 [key, body, n](benchmark::State& state) {
+                                   std::vector<double> us;
+                                   us.reserve(n);
+                                   std::size_t i = 0;
+                                   for (auto _ : state) {
+                                     const auto t0 = Clock::now();
+                                     body(i % n);
+                                     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+                                     ++i;
+                                   }
+                                   record(state, key, us);
+                                 })
+        ->Iterations(static_cast<benchmark::IterationCount>(n))
+        ->Unit(benchmark::kMicrosecond);
   };
   Robot* rp = &r;
-  add("random", "guard", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->guard->check_pose(rp->random[i])); },
+  add(
+      "random", "guard", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->guard->check_pose(rp->random[i])); },
       r.random.size());
-  add("random", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->random[i], true)); },
+  add(
+      "random", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->random[i], true)); },
       r.random.size());
   if (!r.free.empty()) {
-    add("free", "guard", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->guard->check_pose(rp->free[i])); },
+    add(
+        "free", "guard", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->guard->check_pose(rp->free[i])); },
         r.free.size());
-    add("free", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->free[i], false)); },
+    add(
+        "free", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->free[i], false)); },
         r.free.size());
   }
   if (!r.stream.empty()) {
-    add("stream", "guard",
+    add(
+        "stream", "guard",
         [rp](std::size_t i) {
           if (i == 0) {
             (void)rp->stream_guard->start(rp->model->neutral_configuration());
@@ -254,7 +263,8 @@ void register_robot(Robot& r) {
           benchmark::DoNotOptimize(d);
         },
         r.stream.size());
-    add("stream", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->stream[i], false)); },
+    add(
+        "stream", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->stream[i], false)); },
         r.stream.size());
   }
 }
@@ -262,9 +272,11 @@ void register_robot(Robot& r) {
 void print_summary() {
   std::printf("\n== collision guard vs FCL (median / p99 microseconds per pose or command) ==\n");
   for (const auto& r : robots) {
-    std::printf("%s: %zu dof, %zu bodies, %zu checked pairs; %zu random poses (%zu in contact by FCL), %zu free, %zu stream commands\n",
-                r->name.c_str(), r->model->dof(), r->guard->bodies().size(), r->guard->checked_self_pairs().size(),
-                r->random.size(), r->random_collisions, r->free.size(), r->stream.size());
+    std::printf(
+        "%s: %zu dof, %zu bodies, %zu checked pairs; %zu random poses (%zu in contact by FCL), %zu free, %zu stream "
+        "commands\n",
+        r->name.c_str(), r->model->dof(), r->guard->bodies().size(), r->guard->checked_self_pairs().size(),
+        r->random.size(), r->random_collisions, r->free.size(), r->stream.size());
     std::printf("  %-8s %10s %10s %10s %10s %8s  %s\n", "workload", "guard med", "guard p99", "fcl med", "fcl p99",
                 "ratio", "agreement");
     for (const char* w : {"random", "free", "stream"}) {
@@ -288,9 +300,11 @@ void print_summary() {
         char buf[192];
         const auto& st = r->stream_guard->stats();
         const double n = static_cast<double>(r->stream.size());
-        std::snprintf(buf, sizeof buf, "guard margin %.3f m, %zu rejected; per command %.1f GJK, %.1f pairs skipped, %.2f motion samples",
-                      r->stream_guard->options().margin, r->stream_rejected, static_cast<double>(st.narrow_phase) / n,
-                      static_cast<double>(st.pairs_skipped) / n, static_cast<double>(st.motion_samples) / n);
+        std::snprintf(
+            buf, sizeof buf,
+            "guard margin %.3f m, %zu rejected; per command %.1f GJK, %.1f pairs skipped, %.2f motion samples",
+            r->stream_guard->options().margin, r->stream_rejected, static_cast<double>(st.narrow_phase) / n,
+            static_cast<double>(st.pairs_skipped) / n, static_cast<double>(st.motion_samples) / n);
         agreement = buf;
       }
       std::printf("  %-8s %10.2f %10.2f %10.2f %10.2f %8.2f  %s\n", w, g.median, g.p99, f.median, f.p99,

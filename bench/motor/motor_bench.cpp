@@ -109,7 +109,8 @@ void MotorStepRepertoireTicks(benchmark::State& state) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     state.SetIterationTime(seconds);
     ticks.push_back(seconds * 1e9);
-    if (std::any_of(events.begin(), events.end(), [](const ms::PlayEvent& e) { return e.kind == ms::PlayEvent::Kind::Started; })) {
+    if (std::any_of(events.begin(), events.end(),
+                    [](const ms::PlayEvent& e) { return e.kind == ms::PlayEvent::Kind::Started; })) {
       starts.push_back(seconds * 1e9);
     }
   }
@@ -121,7 +122,8 @@ void MotorStepRepertoireTicks(benchmark::State& state) {
   state.counters["p99_ns"] = quantile(ticks, 0.99);
   state.counters["p99.99_ns"] = quantile(ticks, 0.9999);
   state.counters["max_ns"] = ticks.empty() ? 0.0 : ticks.back();
-  state.counters["over_20us"] = static_cast<double>(std::count_if(ticks.begin(), ticks.end(), [](double t) { return t > 20000.0; }));
+  state.counters["over_20us"] =
+      static_cast<double>(std::count_if(ticks.begin(), ticks.end(), [](double t) { return t > 20000.0; }));
   state.counters["start_p50_ns"] = quantile(starts, 0.5);
   state.counters["start_max_ns"] = starts.empty() ? 0.0 : starts.back();
 }

@@ -8,8 +8,8 @@
 //     clock for 2 s with a guarded command each tick: the round trips its link thread
 //     measured (command sent -> the state that applied it received), and its late sends.
 //   Encode/Decode: the protocol alone.
-#include <benchmark/benchmark.h>
 #include <arpa/inet.h>
+#include <benchmark/benchmark.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -45,9 +45,8 @@ std::string chain_urdf(int dof) {
   std::string xml = "<robot name=\"chain\"><link name=\"l0\"/>";
   for (int i = 1; i <= dof; ++i) {
     xml += "<link name=\"l" + std::to_string(i) + "\"/><joint name=\"j" + std::to_string(i) +
-           "\" type=\"revolute\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" +
-           std::to_string(i) + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-3\" upper=\"3\" velocity=\"10\" " +
-           "effort=\"1\"/></joint>";
+           "\" type=\"revolute\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" + std::to_string(i) +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-3\" upper=\"3\" velocity=\"10\" " + "effort=\"1\"/></joint>";
   }
   return xml + "</robot>";
 }
@@ -82,7 +81,9 @@ int connect_to(std::uint16_t port) {
 void report_percentiles(benchmark::State& state, std::vector<double>& samples_us) {
   if (samples_us.empty()) return;
   std::sort(samples_us.begin(), samples_us.end());
-  auto at = [&](double q) { return samples_us[static_cast<std::size_t>(q * static_cast<double>(samples_us.size() - 1))]; };
+  auto at = [&](double q) {
+    return samples_us[static_cast<std::size_t>(q * static_cast<double>(samples_us.size() - 1))];
+  };
   state.counters["p50_us"] = at(0.50);
   state.counters["p99_us"] = at(0.99);
   state.counters["max_us"] = samples_us.back();

@@ -13,7 +13,8 @@ namespace {
 namespace vh = selfsim::virtual_human;
 
 std::map<std::string, vh::ObjectTarget> buttons() {
-  return {{"green", {{0.36, -0.30, 0.03}, 0.025}}, {"blue", {{0.34, -0.17, 0.03}, 0.025}},
+  return {{"green", {{0.36, -0.30, 0.03}, 0.025}},
+          {"blue", {{0.34, -0.17, 0.03}, 0.025}},
           {"red", {{0.27, -0.06, 0.03}, 0.025}}};
 }
 
@@ -49,8 +50,8 @@ void BM_VirtualHumanImitating(benchmark::State& state) {
                        {"right_elbow", "right_elbow.Xrotation", -57.3, 0.0, "right_arm"},
                        {"torso_pitch", "hips.Xrotation", 57.3, 0.0, "torso"},
                        {"neck_yaw", "neck.Yrotation", 57.3, 0.0, "head"}};
-  vh::Performer performer(body, scenario("  - {imitate: 1000000, distraction_rate: 0.1}\n"), options, buttons(),
-                          joints, 7);
+  vh::Performer performer(body, scenario("  - {imitate: 1000000, distraction_rate: 0.1}\n"), options, buttons(), joints,
+                          7);
   vh::Suit suit(body.channel_names(), vh::SuitOptions{}, 7);
   std::vector<double> reading;
   Eigen::VectorXd robot = Eigen::VectorXd::Zero(4);

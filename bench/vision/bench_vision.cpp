@@ -56,9 +56,15 @@ void BM_Stage(benchmark::State& state) {
   cv::inRange(hsv, cv::Scalar(97, 153, 64), cv::Scalar(120, 255, 255), mask);
   for (auto _ : state) {
     switch (state.range(0)) {
-      case 0: cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV); break;
-      case 1: cv::inRange(hsv, cv::Scalar(97, 153, 64), cv::Scalar(120, 255, 255), mask); break;
-      default: cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S); break;
+      case 0:
+        cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);
+        break;
+      case 1:
+        cv::inRange(hsv, cv::Scalar(97, 153, 64), cv::Scalar(120, 255, 255), mask);
+        break;
+      default:
+        cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+        break;
     }
     benchmark::ClobberMemory();
   }

@@ -28,13 +28,18 @@ std::vector<std::unique_ptr<bs::MergeMetric>> make_metrics(const ComponentArgs& 
   }
   std::vector<std::unique_ptr<bs::MergeMetric>> out;
   for (const auto& name : args.params.get_string_list("metrics")) {
-    if (name == "distance") out.push_back(std::make_unique<bs::DistanceMetric>(args.params.get_double("max_distance")));
-    else if (name == "type") out.push_back(std::make_unique<bs::TypeCompatibilityMetric>(pairs));
-    else if (name == "id_hint") out.push_back(std::make_unique<bs::IdHintMetric>());
+    if (name == "distance")
+      out.push_back(std::make_unique<bs::DistanceMetric>(args.params.get_double("max_distance")));
+    else if (name == "type")
+      out.push_back(std::make_unique<bs::TypeCompatibilityMetric>(pairs));
+    else if (name == "id_hint")
+      out.push_back(std::make_unique<bs::IdHintMetric>());
     else {
       std::string message = "belief.system '" + args.name + "': unknown merge metric '" + name + "'";
-      if (auto near = selfsim::nearest_name(name, known)) message += "; did you mean '" + *near + "'?";
-      else message += "; metrics are distance, type, id_hint";
+      if (auto near = selfsim::nearest_name(name, known))
+        message += "; did you mean '" + *near + "'?";
+      else
+        message += "; metrics are distance, type, id_hint";
       throw selfsim::Error(message);
     }
   }
@@ -79,7 +84,9 @@ class BeliefSystemComponent final : public selfsim::Component {
     for (const auto& e : events_) {
       nlohmann::json payload = state_json(e.state);
       switch (e.kind) {
-        case bs::BeliefEvent::Kind::Created: tick.emit("belief_created", std::move(payload)); break;
+        case bs::BeliefEvent::Kind::Created:
+          tick.emit("belief_created", std::move(payload));
+          break;
         case bs::BeliefEvent::Kind::Changed:
           payload["changed"] = e.changed;
           tick.emit("belief_changed", std::move(payload));

@@ -8,12 +8,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "selfsim/guard/allowed_cache.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/guard/guard_report.hpp"
 #include "selfsim/motor_system/joint_targets.hpp"
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/robot/joint_state.hpp"
-#include "selfsim/guard/allowed_cache.hpp"
 #include "selfsim/robot/model_cache.hpp"
 #include "selfsim/world/virtual_world.hpp"
 
@@ -83,7 +83,8 @@ class GuardComponent final : public Component {
       reports_.publish(std::move(report));
     } catch (const guard::GuardError& e) {
       // A target of the wrong size: refuse it, say why, and hold.
-      tick.emit(guard::kGuardRejectedEvent, {{"reason", "bad_target"}, {"message", e.what()}, {"sequence", t.sequence}});
+      tick.emit(guard::kGuardRejectedEvent,
+                {{"reason", "bad_target"}, {"message", e.what()}, {"sequence", t.sequence}});
       commands_.publish(guard_->hold());
       reports_.publish(guard::GuardReport{t.sequence, false, e.what(), guard_->last_safe()});
     }

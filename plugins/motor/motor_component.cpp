@@ -16,7 +16,10 @@ using namespace selfsim;
 namespace ms = selfsim::motor_system;
 
 nlohmann::json position_json(const ms::GraphPosition& p) {
-  return {{"movement", p.movement}, {"step", p.step}, {"from_pose", p.from_pose}, {"to_pose", p.to_pose},
+  return {{"movement", p.movement},
+          {"step", p.step},
+          {"from_pose", p.from_pose},
+          {"to_pose", p.to_pose},
           {"fraction", p.fraction}};
 }
 
@@ -40,11 +43,14 @@ class PoseGraphMotor final : public Component {
     motor_ = std::make_shared<ms::MotorSystem>(graph_, model_, options_);
     for (const auto& name : play_) {
       if (!graph_->find_movement(name) && !graph_->find_pose(name)) {
-        throw Error("motor.pose_graph '" + args_.name + "': parameter play names '" + name + "', which is neither a "
-                    "movement nor a pose of " + graph_file_);
+        throw Error("motor.pose_graph '" + args_.name + "': parameter play names '" + name +
+                    "', which is neither a "
+                    "movement nor a pose of " +
+                    graph_file_);
       }
     }
-    setup.services().put<segmentable_actions::MotionPort>(std::make_shared<motor_plugin::MotorPort>(motor_, setup.services()));
+    setup.services().put<segmentable_actions::MotionPort>(
+        std::make_shared<motor_plugin::MotorPort>(motor_, setup.services()));
     targets_ = setup.produce<ms::JointTargets>(targets_channel_);
     reports_ = setup.consume_optional<guard::GuardReport>(reports_channel_);
     state_ = setup.consume_optional<robot::JointState>(state_channel_);
@@ -83,7 +89,9 @@ class PoseGraphMotor final : public Component {
           payload["position"] = position_json(motor_->position());
           tick.emit("movement_started", std::move(payload));
           break;
-        case ms::PlayEvent::Kind::Finished: tick.emit("movement_finished", std::move(payload)); break;
+        case ms::PlayEvent::Kind::Finished:
+          tick.emit("movement_finished", std::move(payload));
+          break;
         case ms::PlayEvent::Kind::Failed:
           payload["reason"] = e.reason;
           tick.emit("movement_failed", std::move(payload));

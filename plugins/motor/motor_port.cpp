@@ -22,8 +22,10 @@ sa::MotionId MotorPort::request(const sa::MotionRequest& request) {
   play.name = request.motion;
   play.requester = request.requester;
   for (const auto& [name, value] : request.parameters) {
-    if (const auto* d = std::get_if<double>(&value)) play.parameters[name] = *d;
-    else if (const auto* i = std::get_if<std::int64_t>(&value)) play.parameters[name] = static_cast<double>(*i);
+    if (const auto* d = std::get_if<double>(&value))
+      play.parameters[name] = *d;
+    else if (const auto* i = std::get_if<std::int64_t>(&value))
+      play.parameters[name] = static_cast<double>(*i);
   }
   if (const auto it = request.parameters.find("hold"); it != request.parameters.end()) {
     if (const auto* d = std::get_if<double>(&it->second)) play.hold = *d;
@@ -36,8 +38,9 @@ sa::MotionId MotorPort::request(const sa::MotionRequest& request) {
     if (object == nullptr) {
       return motor_->reject(std::move(play), request.describe() + ": no object '" + request.target->id +
                                                  "' in the world view" +
-                                                 (world ? "" : " (the run has no WorldView: add world.virtual with "
-                                                               "world_view: true, or the Belief System)"));
+                                                 (world ? ""
+                                                        : " (the run has no WorldView: add world.virtual with "
+                                                          "world_view: true, or the Belief System)"));
     }
     put_position(play.parameters, object->position);
   }
@@ -48,9 +51,12 @@ sa::MotionStatus MotorPort::status(sa::MotionId id) const {
   const motor_system::PlayStatus s = motor_->status(id);
   switch (s.state) {
     case motor_system::PlayState::Queued:
-    case motor_system::PlayState::Running: return {sa::MotionState::Running, {}};
-    case motor_system::PlayState::Succeeded: return {sa::MotionState::Succeeded, {}};
-    case motor_system::PlayState::Failed: return {sa::MotionState::Failed, s.reason};
+    case motor_system::PlayState::Running:
+      return {sa::MotionState::Running, {}};
+    case motor_system::PlayState::Succeeded:
+      return {sa::MotionState::Succeeded, {}};
+    case motor_system::PlayState::Failed:
+      return {sa::MotionState::Failed, s.reason};
   }
   return {sa::MotionState::Failed, "unknown state"};
 }

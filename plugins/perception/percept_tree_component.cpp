@@ -28,9 +28,8 @@ ps::PerceptTree build_tree(const ComponentArgs& args, const selfsim::Registry& r
     throw selfsim::Error("percept.tree '" + args.name + "' needs exactly one of 'file' (a tree YAML) and 'tree'");
   }
   if (!file.empty()) return ps::load_percept_tree(file, factory);
-  return ps::build_percept_tree(inline_tree,
-                                selfsim::SourceLocation{"parameter 'tree' of component '" + args.name + "'", 0, 0},
-                                factory);
+  return ps::build_percept_tree(
+      inline_tree, selfsim::SourceLocation{"parameter 'tree' of component '" + args.name + "'", 0, 0}, factory);
 }
 
 class PerceptTreeComponent final : public selfsim::Component {
@@ -108,7 +107,8 @@ SELFSIM_PLUGIN(perception, "0.1.0") {
        ParamSpec::String("output", "collections",
                          "Channel to post PerceptCollection events on; PerceptionStats on OUTPUT.stats"),
        ParamSpec::Double("stale_after_s", 1.0, "A sensor silent this long gets a sensor_stale event").range(1e-3, 1e6),
-       ParamSpec::StringList("sensors", {}, "Sensors watched for staleness from the start (others from their first datum)"),
+       ParamSpec::StringList("sensors", {},
+                             "Sensors watched for staleness from the start (others from their first datum)"),
        ParamSpec::Double("max_abs_position", 100.0, "Readings farther than this (metres, any axis) are dropped")
            .at_least(0.0)});
 }

@@ -133,8 +133,8 @@ struct BulletScene::Impl {
   TableSpec table;
   std::size_t table_object = 0;
   std::vector<std::size_t> housing, cap, column;  // per button
-  std::vector<std::size_t> bodies;                 // per robot body
-  std::vector<std::size_t> parts;                  // per human part
+  std::vector<std::size_t> bodies;                // per robot body
+  std::vector<std::size_t> parts;                 // per human part
   std::vector<Intruder> intruders;
   std::map<const robot::TriangleMesh*, std::vector<Eigen::Vector3d>> hulls;
 
@@ -170,7 +170,8 @@ struct BulletScene::Impl {
 
   std::unique_ptr<btConvexShape> link_shape(const robot::Link& link, const robot::Geometry& geometry) {
     if (const auto* box = std::get_if<robot::Box>(&geometry.shape)) return box_shape(box->size);
-    if (const auto* cyl = std::get_if<robot::Cylinder>(&geometry.shape)) return cylinder_shape(cyl->radius, cyl->length);
+    if (const auto* cyl = std::get_if<robot::Cylinder>(&geometry.shape))
+      return cylinder_shape(cyl->radius, cyl->length);
     if (const auto* sphere = std::get_if<robot::Sphere>(&geometry.shape)) {
       return std::make_unique<btSphereShape>(sphere->radius);
     }
@@ -208,8 +209,10 @@ struct BulletScene::Impl {
     double lo = 0.0, hi = height;  // overlapping at lo, not at hi
     for (int i = 0; i < kBisectionSteps; ++i) {
       const double mid = (lo + hi) / 2;
-      if (overlaps(col, lowered(mid), o, at)) lo = mid;
-      else hi = mid;
+      if (overlaps(col, lowered(mid), o, at))
+        lo = mid;
+      else
+        hi = mid;
     }
     return (lo + hi) / 2;
   }
@@ -368,8 +371,8 @@ void BulletScene::measure(std::vector<Reach>& reach) {
     if (depth <= 0.0) continue;
     // Intruders are numbered robot bodies first, then human parts; ties go to the lower number
     // so that the result does not depend on the order of the broadphase's pairs.
-    const std::ptrdiff_t who = static_cast<std::ptrdiff_t>(ob->kind == Kind::RobotBody ? ob->index
-                                                                                        : I.bodies.size() + ob->index);
+    const std::ptrdiff_t who =
+        static_cast<std::ptrdiff_t>(ob->kind == Kind::RobotBody ? ob->index : I.bodies.size() + ob->index);
     Reach& r = reach[button];
     if (depth > r.depth || (depth == r.depth && who < r.intruder)) r = Reach{depth, who};
   }

@@ -195,7 +195,8 @@ void BulletWorld::build_robot_bodies() {
         auto& points = hulls[mesh->mesh.get()];
         if (points.empty()) {
           // The scene has already hulled every mesh (and refused degenerate ones), so this cannot throw.
-          points = guard::compute_convex_hull(mesh->mesh->vertices, "link '" + link.name + "' mesh " + mesh->uri).vertices;
+          points =
+              guard::compute_convex_hull(mesh->mesh->vertices, "link '" + link.name + "' mesh " + mesh->uri).vertices;
         }
         body.shape = guard::ConvexMesh{points};
       } else if (const auto* box = std::get_if<robot::Box>(&geometry.shape)) {

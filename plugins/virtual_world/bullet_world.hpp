@@ -1,9 +1,9 @@
 // BulletWorld: the VirtualWorld of the `world.virtual` plugin. It owns the Bullet scene
 // (BulletScene), the button logic (ButtonLogic), the robot's joints, link poses and
-// bodies (its collision shapes, for the cameras), and the human's parts. step() applies the joints and poses set since the last step, finds
-// how far each button is pushed, toggles and locks buttons, and reports what happened as
-// events. Construction checks the world: objects that overlap, buttons that do not stand
-// on the table, and a robot whose initial pose reaches into anything are refused.
+// bodies (its collision shapes, for the cameras), and the human's parts. step() applies the joints and poses set since
+// the last step, finds how far each button is pushed, toggles and locks buttons, and reports what happened as events.
+// Construction checks the world: objects that overlap, buttons that do not stand on the table, and a robot whose
+// initial pose reaches into anything are refused.
 #pragma once
 
 #include <memory>
@@ -72,7 +72,7 @@ class BulletWorld final : public VirtualWorld {
   std::vector<Eigen::Isometry3d> link_poses_;
   std::vector<BulletScene::Reach> reach_;
   std::vector<ButtonEvent> button_events_;
-  std::vector<double> cap_depth_;  // where the scene's caps are
+  std::vector<double> cap_depth_;                 // where the scene's caps are
   std::vector<guard::WorldObject> robot_bodies_;  // in link order, then <collision> order
   struct BodyFrame {
     std::size_t link = 0;

@@ -19,8 +19,8 @@ struct ButtonEvent {
   enum class Kind { Toggled, Blocked, LockChanged };
   Kind kind = Kind::Toggled;
   std::size_t button = 0;
-  bool value = false;        // Toggled: on; LockChanged: locked
-  std::ptrdiff_t by = -1;    // Toggled, Blocked: the intruder (BulletScene::intruders())
+  bool value = false;      // Toggled: on; LockChanged: locked
+  std::ptrdiff_t by = -1;  // Toggled, Blocked: the intruder (BulletScene::intruders())
 };
 
 class ButtonLogic {

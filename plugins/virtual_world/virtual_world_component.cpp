@@ -52,7 +52,8 @@ class VirtualWorldComponent final : public selfsim::Component {
     }
     state_out_ = setup.produce<w::WorldState>(state_channel_);
     if (!follow_channel_.empty()) {
-      if (!model) throw w::WorldError("world.virtual '" + name_ + "': follow needs the robot in the world (robot: true)");
+      if (!model)
+        throw w::WorldError("world.virtual '" + name_ + "': follow needs the robot in the world (robot: true)");
       follow_ = setup.consume<selfsim::robot::JointState>(follow_channel_);
     }
     setup.services().put<w::VirtualWorld>(world_, name_);
@@ -75,8 +76,10 @@ class VirtualWorldComponent final : public selfsim::Component {
     if (follow_.valid() && follow_.has_value() && follow_.version() != followed_) {
       followed_ = follow_.version();
       const auto& q = follow_.latest()->positions;
-      if (q.size() == world_->state().robot_joints.size() && q.allFinite()) world_->set_robot_joints(q);
-      else tick.emit("world_follow_refused", {{"channel", follow_channel_}, {"size", q.size()}});
+      if (q.size() == world_->state().robot_joints.size() && q.allFinite())
+        world_->set_robot_joints(q);
+      else
+        tick.emit("world_follow_refused", {{"channel", follow_channel_}, {"size", q.size()}});
     }
     world_->step(tick.t(), events_);
     for (auto& e : events_) tick.emit(e.type, std::move(e.payload));
@@ -140,7 +143,8 @@ SELFSIM_PLUGIN(virtual_world, "0.1.0") {
       "world.virtual",
       "The virtual world: a Bullet scene of a table, buttons (a lockable one and its lock), the robot and the human's "
       "hand and arm; a fingertip pushed into a button toggles it",
-      {ParamSpec::Path("file", "", "The world file (configs/worlds/*.yaml): table, buttons, human, robot's initial joints")
+      {ParamSpec::Path("file", "",
+                       "The world file (configs/worlds/*.yaml): table, buttons, human, robot's initial joints")
            .required(),
        ParamSpec::String("state", "world.state", "Channel to publish the world::WorldState on, every tick"),
        ParamSpec::Bool("robot", true, "Put the robot of the config's robot: block in the world"),

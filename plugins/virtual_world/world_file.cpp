@@ -85,7 +85,8 @@ ButtonSpec read_button(Reader& r, const YAML::Node& node, std::size_t index) {
   r.number_at_least(node, "margin", what, b.margin, 0.0, false);
   r.boolean(node, "on", what, b.on);
   if (YAML::Node locks = Reader::field(node, "locks"); locks.IsDefined()) r.identifier(locks, "locks", what, b.locks);
-  if (YAML::Node by = Reader::field(node, "locked_by"); by.IsDefined()) r.identifier(by, "locked_by", what, b.locked_by);
+  if (YAML::Node by = Reader::field(node, "locked_by"); by.IsDefined())
+    r.identifier(by, "locked_by", what, b.locked_by);
 
   if (b.cap_height >= b.height) {
     r.problem(node, what + ": 'cap_height' (" + format_number(b.cap_height) + ") must be less than 'height' (" +
@@ -137,8 +138,10 @@ HumanPartSpec read_part(Reader& r, const YAML::Node& node, std::size_t index) {
   const std::vector<std::string> shapes = {"box", "cylinder", "sphere"};
   if (std::find(shapes.begin(), shapes.end(), shape) == shapes.end()) {
     std::string sentence = "unknown shape '" + shape + "' of " + what;
-    if (auto near = nearest_name(shape, shapes)) sentence += " (did you mean '" + *near + "'?)";
-    else sentence += "; the shapes are box, cylinder, sphere";
+    if (auto near = nearest_name(shape, shapes))
+      sentence += " (did you mean '" + *near + "'?)";
+    else
+      sentence += "; the shapes are box, cylinder, sphere";
     r.problem(shape_node, sentence);
     return p;
   }
@@ -182,8 +185,10 @@ HumanPartSpec read_part(Reader& r, const YAML::Node& node, std::size_t index) {
     if (!size.IsDefined()) {
       r.missing(node, "size", what);
     } else if (Eigen::Vector3d s; r.vec3(size, "size", what, s)) {
-      if (!(s.minCoeff() > 0.0)) r.problem(size, "'size' of " + what + " must be positive in x, y and z");
-      else box.size = s;
+      if (!(s.minCoeff() > 0.0))
+        r.problem(size, "'size' of " + what + " must be positive in x, y and z");
+      else
+        box.size = s;
     }
     p.shape = box;
   } else if (shape == "cylinder") {
@@ -315,8 +320,9 @@ WorldFile parse_world_file(const std::string& text, const std::string& path) {
   world.path = path;
   world.robot_where = SourceLocation{path, 0, 0};
   if (!root.IsMap()) {
-    throw WorldError(path + ": a world file is a mapping with table, buttons, human and robot (see "
-                            "configs/worlds/buttons.yaml)");
+    throw WorldError(path +
+                     ": a world file is a mapping with table, buttons, human and robot (see "
+                     "configs/worlds/buttons.yaml)");
   }
   r.check_map(root, "the world file", {"description", "table", "buttons", "human", "robot"});
   if (YAML::Node d = Reader::field(root, "description"); d.IsDefined()) {

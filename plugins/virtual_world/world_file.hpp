@@ -39,10 +39,10 @@ struct ButtonSpec {
   std::string color;
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of its bottom face
   double radius = 0.025;
-  double height = 0.03;        // the cap's top at rest, above the base
-  double cap_height = 0.012;   // the cap's thickness
-  double travel = 0.010;       // how far the cap can be pushed down
-  double press_depth = 0.006;  // pushed this far, a press toggles the button
+  double height = 0.03;          // the cap's top at rest, above the base
+  double cap_height = 0.012;     // the cap's thickness
+  double travel = 0.010;         // how far the cap can be pushed down
+  double press_depth = 0.006;    // pushed this far, a press toggles the button
   double release_depth = 0.003;  // back above this depth, the button is re-armed
   double margin = 0.01;
   bool on = false;        // its state at the start
@@ -71,8 +71,8 @@ struct WorldFile {
   std::string path;
   std::string description;
   TableSpec table;
-  std::vector<ButtonSpec> buttons;      // ascending id
-  std::vector<HumanPartSpec> human;     // in the file's order
+  std::vector<ButtonSpec> buttons;          // ascending id
+  std::vector<HumanPartSpec> human;         // in the file's order
   std::vector<InitialJoint> robot_initial;  // in the file's order
   SourceLocation robot_where;               // the robot: block, or the file if none
 };

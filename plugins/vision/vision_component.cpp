@@ -19,7 +19,8 @@ std::pair<double, double> range_of(const nlohmann::json& entry, const char* key,
   if (!entry.contains(key)) return fallback;
   const auto& r = entry[key];
   if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number()) {
-    throw selfsim::Error("percept.vision '" + component + "': colour entry '" + key + "' must be a list of two numbers");
+    throw selfsim::Error("percept.vision '" + component + "': colour entry '" + key +
+                         "' must be a list of two numbers");
   }
   return {r[0].get<double>(), r[1].get<double>()};
 }

@@ -19,7 +19,8 @@ std::vector<ParamSpec> BvhFileSensor::params() {
   return {ParamSpec::Path("file", "", "The BVH file").required(),
           ParamSpec::Json("joint_map", nlohmann::json::object(),
                           "File joint -> suit segment; joints left out are dropped ({}: keep every joint's name)"),
-          ParamSpec::String("units", "cm", "Length unit of the file's offsets and positions").one_of({"m", "cm", "mm", "inch"}),
+          ParamSpec::String("units", "cm", "Length unit of the file's offsets and positions")
+              .one_of({"m", "cm", "mm", "inch"}),
           ParamSpec::Bool("loop", false, "Start again at the end (else hold the last frame)"),
           ParamSpec::Double("time_scale", 1.0, "Playback speed (2: twice as fast)").range(0.01, 100.0),
           ParamSpec::String("channel", "mocap", "Bus channel for the suit readings")};

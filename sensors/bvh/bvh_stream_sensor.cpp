@@ -42,14 +42,16 @@ int connect_to(const std::string& host, int port, int timeout_ms) {
 }  // namespace
 
 std::vector<ParamSpec> BvhStreamSensor::params() {
-  return {ParamSpec::String("host", "127.0.0.1", "IPv4 address of the motion-capture server"),
-          ParamSpec::Int("port", 7001, "Its TCP port").range(1, 65535),
-          ParamSpec::Json("joint_map", nlohmann::json::object(),
-                          "Streamed joint -> suit segment; joints left out are dropped ({}: keep every joint's name)"),
-          ParamSpec::String("units", "cm", "Length unit of the stream's offsets and positions").one_of({"m", "cm", "mm", "inch"}),
-          ParamSpec::String("channel", "mocap", "Bus channel for the suit readings"),
-          ParamSpec::Double("stale_after_s", 0.5, "Seconds without a frame before a sensor_stale event").range(0.01, 60.0),
-          ParamSpec::Double("reconnect_s", 0.5, "Seconds between connection attempts").range(0.01, 60.0)};
+  return {
+      ParamSpec::String("host", "127.0.0.1", "IPv4 address of the motion-capture server"),
+      ParamSpec::Int("port", 7001, "Its TCP port").range(1, 65535),
+      ParamSpec::Json("joint_map", nlohmann::json::object(),
+                      "Streamed joint -> suit segment; joints left out are dropped ({}: keep every joint's name)"),
+      ParamSpec::String("units", "cm", "Length unit of the stream's offsets and positions")
+          .one_of({"m", "cm", "mm", "inch"}),
+      ParamSpec::String("channel", "mocap", "Bus channel for the suit readings"),
+      ParamSpec::Double("stale_after_s", 0.5, "Seconds without a frame before a sensor_stale event").range(0.01, 60.0),
+      ParamSpec::Double("reconnect_s", 0.5, "Seconds between connection attempts").range(0.01, 60.0)};
 }
 
 BvhStreamSensor::BvhStreamSensor(const ComponentArgs& args)

@@ -42,7 +42,8 @@ class OpenCvCamera final : public selfsim::Component {
       // Named backends: FFmpeg for files, V4L2 for devices. Left to choose, OpenCV also
       // probes GStreamer, image sequences and FireWire, which print errors of their own and
       // leak (GStreamer's plugins, libusb) when the source cannot be opened.
-      opened = file_.empty() ? capture_.open(static_cast<int>(device_), cv::CAP_V4L2) : capture_.open(file_, cv::CAP_FFMPEG);
+      opened =
+          file_.empty() ? capture_.open(static_cast<int>(device_), cv::CAP_V4L2) : capture_.open(file_, cv::CAP_FFMPEG);
     } catch (const cv::Exception&) {
       opened = false;
     }
@@ -57,7 +58,8 @@ class OpenCvCamera final : public selfsim::Component {
         // rewound: fall through with the first frame
       } else {
         ended_ = true;
-        tick.emit("camera_ended", {{"camera", name_}, {"frames", frames_}, {"reason", source() + " has no more frames"}});
+        tick.emit("camera_ended",
+                  {{"camera", name_}, {"frames", frames_}, {"reason", source() + " has no more frames"}});
         return;
       }
     }
@@ -80,8 +82,8 @@ class OpenCvCamera final : public selfsim::Component {
 
  private:
   std::string source() const {
-    return "sensor.opencv_camera '" + name_ + "': " +
-           (file_.empty() ? "camera device " + std::to_string(device_) : "video file '" + file_ + "'");
+    return "sensor.opencv_camera '" + name_ +
+           "': " + (file_.empty() ? "camera device " + std::to_string(device_) : "video file '" + file_ + "'");
   }
   std::string hint() const {
     if (file_.empty()) return " (is it connected, and is /dev/video" + std::to_string(device_) + " readable?)";

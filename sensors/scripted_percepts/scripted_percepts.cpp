@@ -120,7 +120,8 @@ class Scenario {
     o.datum.id_hint = o.id;
     if (n["modality"]) {
       auto m = ps::modality_from_string(n["modality"].as<std::string>());
-      if (!m) throw InputError(at(n["modality"].Mark()), "unknown modality; modalities are visual, mocap, face, auditory");
+      if (!m)
+        throw InputError(at(n["modality"].Mark()), "unknown modality; modalities are visual, mocap, face, auditory");
       o.datum.modality = *m;
     }
     if (n["from"]) o.from = n["from"].as<double>();

@@ -20,7 +20,8 @@ using selfsim::ParamSpec;
 
 std::optional<cv::Rect> occlusion_from(const nlohmann::json& j, const std::string& component) {
   if (j.is_null()) return std::nullopt;
-  if (!j.is_array() || j.size() != 4 || !std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number_integer(); })) {
+  if (!j.is_array() || j.size() != 4 ||
+      !std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number_integer(); })) {
     throw selfsim::Error("sensor.virtual_camera '" + component +
                          "': 'occlusion' must be null or [x, y, width, height] in whole pixels");
   }
@@ -110,7 +111,8 @@ SELFSIM_PLUGIN(virtual_camera, "0.1.0") {
        ParamSpec::String("world", "world", "The world.virtual component to look at"),
        ParamSpec::String("channel", "camera.image", "Channel to publish each CameraFrame on"),
        ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian pixel noise (grey levels)").range(0, 100),
-       ParamSpec::Json("occlusion", nullptr, "null, or a rectangle [x, y, width, height] (pixels) painted over the image"),
+       ParamSpec::Json("occlusion", nullptr,
+                       "null, or a rectangle [x, y, width, height] (pixels) painted over the image"),
        ParamSpec::Int("rate_divisor", 1, "Render every Nth tick").range(1, 1e6),
        ParamSpec::Bool("robot", true,
                        "Draw the robot's links (VirtualWorld::robot_bodies()), which hide what is below them; "

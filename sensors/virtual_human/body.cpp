@@ -63,7 +63,8 @@ Eigen::Matrix3d Body::bvh_from_base() {
 
 Body::Body(BodyProportions p) : proportions_(p) {
   const auto check = [](double v, const char* what) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw Error(std::string("the virtual human's '") + what + "' must be positive");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw Error(std::string("the virtual human's '") + what + "' must be positive");
   };
   check(p.torso, "torso");
   check(p.shoulder_half_width, "shoulder_half_width");
@@ -72,8 +73,10 @@ Body::Body(BodyProportions p) : proportions_(p) {
   check(p.forearm, "forearm");
   check(p.hand, "hand");
   check(p.hand_thickness, "hand_thickness");
-  if (!(p.max_lean_deg >= 0.0 && p.max_lean_deg <= 80.0)) throw Error("the virtual human's 'max_lean_deg' must be in [0, 80]");
-  if (!p.stand_at.allFinite() || !std::isfinite(p.hip_height)) throw Error("the virtual human's 'stand_at' must be finite");
+  if (!(p.max_lean_deg >= 0.0 && p.max_lean_deg <= 80.0))
+    throw Error("the virtual human's 'max_lean_deg' must be in [0, 80]");
+  if (!p.stand_at.allFinite() || !std::isfinite(p.hip_height))
+    throw Error("the virtual human's 'stand_at' must be finite");
 
   using V = Eigen::Vector3d;
   std::vector<BvhChannel> root = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
@@ -81,9 +84,11 @@ Body::Body(BodyProportions p) : proportions_(p) {
   hips_ = skeleton_.add_joint("hips", std::nullopt, V::Zero(), root);
   neck_ = skeleton_.add_joint("neck", hips_, V(0, p.torso, 0), rotations("ZXY"));
   head_ = skeleton_.add_joint("head", neck_, V(0, p.neck, 0), rotations("ZXY"), V(0, 0.12, 0));
-  right_shoulder_ = skeleton_.add_joint("right_shoulder", hips_, V(-p.shoulder_half_width, p.torso, 0), rotations("XZY"));
+  right_shoulder_ =
+      skeleton_.add_joint("right_shoulder", hips_, V(-p.shoulder_half_width, p.torso, 0), rotations("XZY"));
   right_elbow_ = skeleton_.add_joint("right_elbow", right_shoulder_, V(0, -p.upper_arm, 0), rotations("XYZ"));
-  right_wrist_ = skeleton_.add_joint("right_wrist", right_elbow_, V(0, -p.forearm, 0), rotations("XZY"), V(0, -p.hand, 0));
+  right_wrist_ =
+      skeleton_.add_joint("right_wrist", right_elbow_, V(0, -p.forearm, 0), rotations("XZY"), V(0, -p.hand, 0));
   left_shoulder_ = skeleton_.add_joint("left_shoulder", hips_, V(p.shoulder_half_width, p.torso, 0), rotations("XZY"));
   left_elbow_ = skeleton_.add_joint("left_elbow", left_shoulder_, V(0, -p.upper_arm, 0), rotations("XYZ"));
   left_wrist_ = skeleton_.add_joint("left_wrist", left_elbow_, V(0, -p.forearm, 0), rotations("XZY"), V(0, -p.hand, 0));
@@ -141,7 +146,9 @@ std::optional<std::vector<double>> Body::reach(const HandPose& hand, const std::
   Eigen::Vector3d toward(wrist.x() - hips.x(), wrist.y() - hips.y(), 0.0);
   toward = toward.norm() > 1e-6 ? toward.normalized() : Eigen::Vector3d(-1, 0, 0);
   const Eigen::Vector3d lean_axis = Eigen::Vector3d::UnitZ().cross(toward);
-  const auto shoulder_at = [&](double lean) -> Eigen::Vector3d { return hips + Eigen::AngleAxisd(lean, lean_axis) * shoulder_offset; };
+  const auto shoulder_at = [&](double lean) -> Eigen::Vector3d {
+    return hips + Eigen::AngleAxisd(lean, lean_axis) * shoulder_offset;
+  };
   const double comfortable = reach_margin * (l1 + l2);
   const double max_lean = p.max_lean_deg * kDeg;
   double lean = 0.0;

@@ -27,12 +27,12 @@ struct BodyProportions {
   double hip_height = -0.05;             // the hips' height in the base frame (m)
   double torso = 0.52;                   // hips to the shoulders' line
   double shoulder_half_width = 0.19;
-  double neck = 0.12;                    // shoulders' line to the head
+  double neck = 0.12;  // shoulders' line to the head
   double upper_arm = 0.30;
   double forearm = 0.27;
-  double hand = 0.18;                    // wrist to fingertips (the world's hand box length)
-  double hand_thickness = 0.03;          // the world's hand box height
-  double max_lean_deg = 45.0;            // how far the torso bends toward a target
+  double hand = 0.18;            // wrist to fingertips (the world's hand box length)
+  double hand_thickness = 0.03;  // the world's hand box height
+  double max_lean_deg = 45.0;    // how far the torso bends toward a target
 };
 
 // A hand pose: the palm's centre and the hand's axes in the base frame, as the world's

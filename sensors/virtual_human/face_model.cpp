@@ -39,12 +39,10 @@ enum Point : std::size_t {
 };
 
 const std::array<const char*, kPointCount> kPointNames = {
-    "left_brow_inner",  "left_brow_middle",  "left_brow_outer",
-    "right_brow_inner", "right_brow_middle", "right_brow_outer",
-    "left_eye_inner",   "left_eye_outer",    "left_upper_lid",   "left_lower_lid",
-    "right_eye_inner",  "right_eye_outer",   "right_upper_lid",  "right_lower_lid",
-    "left_mouth_corner", "right_mouth_corner", "upper_lip", "lower_lip",
-    "nose_tip"};
+    "left_brow_inner",    "left_brow_middle", "left_brow_outer", "right_brow_inner", "right_brow_middle",
+    "right_brow_outer",   "left_eye_inner",   "left_eye_outer",  "left_upper_lid",   "left_lower_lid",
+    "right_eye_inner",    "right_eye_outer",  "right_upper_lid", "right_lower_lid",  "left_mouth_corner",
+    "right_mouth_corner", "upper_lip",        "lower_lip",       "nose_tip"};
 
 // The pairs of a left point and its mirror image on the right.
 constexpr std::array<std::pair<Point, Point>, 8> kMirrored = {{{kLeftBrowInner, kRightBrowInner},
@@ -405,7 +403,8 @@ double FaceModel::natural_blink(double t) const {
   double closure = 0.0;
   for (std::int64_t k = current - 1; k <= current; ++k) {
     const double offset = window * (0.25 + 0.5 * unit_from(splitmix64(blink_seed_ ^ static_cast<std::uint64_t>(k))));
-    closure = std::max(closure, blink_profile(t, static_cast<double>(k) * window + offset, options_.blink_duration_s, 1.0));
+    closure =
+        std::max(closure, blink_profile(t, static_cast<double>(k) * window + offset, options_.blink_duration_s, 1.0));
   }
   return closure;
 }

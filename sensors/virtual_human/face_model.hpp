@@ -45,15 +45,15 @@ namespace selfsim::virtual_human {
 // Where the face is in the image, as a face tracker would report it.
 struct HeadInImage {
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();  // the face's centre, pixels
-  double scale = 1.0;  // size relative to the reference distance (> 0)
-  double roll = 0.0;   // in-plane rotation, radians, counter-clockwise as seen in the image
+  double scale = 1.0;                                     // size relative to the reference distance (> 0)
+  double roll = 0.0;  // in-plane rotation, radians, counter-clockwise as seen in the image
 };
 
 struct FaceOptions {
-  double point_noise_px = 0.3;        // tracker noise, standard deviation per coordinate (>= 0)
-  double face_width_px = 120.0;       // the face's width in the image at scale 1 (> 0)
-  double mean_blink_interval_s = 4.0; // natural blinks, on average this far apart; 0: none
-  double blink_duration_s = 0.15;     // one blink, closing and reopening (> 0)
+  double point_noise_px = 0.3;         // tracker noise, standard deviation per coordinate (>= 0)
+  double face_width_px = 120.0;        // the face's width in the image at scale 1 (> 0)
+  double mean_blink_interval_s = 4.0;  // natural blinks, on average this far apart; 0: none
+  double blink_duration_s = 0.15;      // one blink, closing and reopening (> 0)
 };
 
 // Not thread-safe: one owner calls it (the virtual human's tick).

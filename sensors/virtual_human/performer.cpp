@@ -67,7 +67,8 @@ Performer::Performer(const Body& body, Scenario scenario, PerformerOptions optio
       if (!channel) {
         std::string sentence = "the virtual human's imitation names the body channel '" + link.channel +
                                "', which its skeleton does not have";
-        if (auto near = nearest_name(link.channel, body_.channel_names())) sentence += " (did you mean '" + *near + "'?)";
+        if (auto near = nearest_name(link.channel, body_.channel_names()))
+          sentence += " (did you mean '" + *near + "'?)";
         throw Error(sentence);
       }
       links_.emplace_back(static_cast<std::size_t>(joint - robot_joints_.begin()), *channel);
@@ -217,15 +218,16 @@ void Performer::check_reach() const {
     std::string all;
     for (const auto& s : problems) all += (all.empty() ? "" : "\n") + s;
     throw InputError(SourceLocation{scenario_.file, 0, 0}, "the scenario has " + std::to_string(problems.size()) +
-                                                (problems.size() == 1 ? " problem:\n" : " problems:\n") + all);
+                                                               (problems.size() == 1 ? " problem:\n" : " problems:\n") +
+                                                               all);
   }
 }
 
 void Performer::begin_step(double t) {
   if (motion_open_) {
-    events_.push_back({"human_motion_ended",
-                       {{"step", truth_.step}, {"motion", truth_.motion}, {"object", truth_.object},
-                        {"slipped", truth_.slipped}}});
+    events_.push_back(
+        {"human_motion_ended",
+         {{"step", truth_.step}, {"motion", truth_.motion}, {"object", truth_.object}, {"slipped", truth_.slipped}}});
     motion_open_ = false;
   }
   if (face_shown_) {
@@ -262,10 +264,18 @@ void Performer::begin_step(double t) {
   ++next_step_;
   truth_.motion_start = t;
   switch (step.kind) {
-    case StepKind::Press: plan_press(t, step, objects_.at(step.object).top, true); break;
-    case StepKind::PressAir: plan_press(t, step, step.point, false); break;
-    case StepKind::Wave: plan_wave(t, step); break;
-    case StepKind::Point: plan_point(t, step); break;
+    case StepKind::Press:
+      plan_press(t, step, objects_.at(step.object).top, true);
+      break;
+    case StepKind::PressAir:
+      plan_press(t, step, step.point, false);
+      break;
+    case StepKind::Wave:
+      plan_wave(t, step);
+      break;
+    case StepKind::Point:
+      plan_point(t, step);
+      break;
     case StepKind::Pause:
       step_end_ = add_hold(t, step.seconds);
       truth_.motion_end = step_end_;
@@ -289,8 +299,11 @@ void Performer::begin_step(double t) {
   }
   motion_open_ = true;
   events_.push_back({"human_motion_started",
-                     {{"step", truth_.step}, {"motion", truth_.motion}, {"object", truth_.object},
-                      {"start", truth_.motion_start}, {"planned_end", truth_.motion_end}}});
+                     {{"step", truth_.step},
+                      {"motion", truth_.motion},
+                      {"object", truth_.object},
+                      {"start", truth_.motion_start},
+                      {"planned_end", truth_.motion_end}}});
 }
 
 void Performer::imitate(double t) {
@@ -344,7 +357,8 @@ void Performer::imitate(double t) {
   }
   truth_.distraction = t >= distraction_start_ && t < distraction_end_;
   if (truth_.distraction) {
-    const double bump = std::pow(std::sin(M_PI * (t - distraction_start_) / (distraction_end_ - distraction_start_)), 2);
+    const double bump =
+        std::pow(std::sin(M_PI * (t - distraction_start_) / (distraction_end_ - distraction_start_)), 2);
     for (std::size_t i = 0; i < target.size(); ++i) target[i] += distraction_offsets_[i] * bump;
   }
   // A person's tracking: a critically damped follow of the target (about a second to settle).
@@ -376,8 +390,8 @@ void Performer::step(double t, const Eigen::VectorXd& robot) {
   last_t_ = t;
   segments_ = body_.segments(values_);
   truth_.t = t;
-  truth_.moving = truth_.motion != "pause" && truth_.motion != "face" && !truth_.finished &&
-                  t >= truth_.motion_start && t < truth_.motion_end;
+  truth_.moving = truth_.motion != "pause" && truth_.motion != "face" && !truth_.finished && t >= truth_.motion_start &&
+                  t < truth_.motion_end;
   truth_.contact = contact_start_ >= 0 && t >= contact_start_ && t < contact_end_;
   truth_.hand = segments_.right_hand.palm;
 }

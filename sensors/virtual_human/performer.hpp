@@ -41,12 +41,12 @@ struct ImitationLink {
 
 struct PerformerOptions {
   Eigen::Vector3d rest_palm{0.78, 0.15, 0.11};  // where the hand rests, palm down, fingers toward the robot
-  double press_depth = 0.009;   // how far a press pushes the cap (m)
-  double slip_depth = 0.002;    // how far a slipping hand pushes before it slides off
-  double hover = 0.07;          // above the cap before and after a press
-  double timing_spread = 0.08;  // relative standard deviation of durations between repetitions
-  double aim_spread = 0.003;    // standard deviation of where on the cap the fingers land (m)
-  double pause_min = 0.35, pause_max = 0.75;  // the still moments before and after a motion (s)
+  double press_depth = 0.009;                   // how far a press pushes the cap (m)
+  double slip_depth = 0.002;                    // how far a slipping hand pushes before it slides off
+  double hover = 0.07;                          // above the cap before and after a press
+  double timing_spread = 0.08;                  // relative standard deviation of durations between repetitions
+  double aim_spread = 0.003;                    // standard deviation of where on the cap the fingers land (m)
+  double pause_min = 0.35, pause_max = 0.75;    // the still moments before and after a motion (s)
   std::vector<ImitationLink> imitation;
   double show_threshold = 0.05;  // rad: a robot joint moving this much within show_window "shows" its zone
   double show_window = 1.5;      // s
@@ -93,7 +93,7 @@ class Performer {
   void plan_point(double t, const ScenarioStep& step);
   double add_move(double t, const HandPose& to, double duration);
   double add_hold(double t, double duration);
-  [[nodiscard]] double fitts(double distance) ;
+  [[nodiscard]] double fitts(double distance);
   [[nodiscard]] double vary(double seconds);
   [[nodiscard]] double pause();
   [[nodiscard]] HandPose hand_at(double t) const;
@@ -134,7 +134,7 @@ class Performer {
   double distraction_rate_ = 0.0;
   std::deque<std::pair<double, Eigen::VectorXd>> robot_history_;
   std::vector<std::pair<std::size_t, std::size_t>> links_;  // (robot joint index, body channel) per link
-  std::vector<double> velocity_;  // of the body's channels, for the person's smooth tracking
+  std::vector<double> velocity_;                            // of the body's channels, for the person's smooth tracking
   double distraction_start_ = -1, distraction_end_ = -1;
   std::vector<double> distraction_offsets_;
 };

@@ -117,13 +117,20 @@ void read_step(YamlReader& r, const YAML::Node& node, std::size_t index, std::ve
 
 const char* to_string(StepKind kind) {
   switch (kind) {
-    case StepKind::Press: return "press";
-    case StepKind::PressAir: return "press_air";
-    case StepKind::Wave: return "wave";
-    case StepKind::Point: return "point";
-    case StepKind::Pause: return "pause";
-    case StepKind::Face: return "face";
-    case StepKind::Imitate: return "imitate";
+    case StepKind::Press:
+      return "press";
+    case StepKind::PressAir:
+      return "press_air";
+    case StepKind::Wave:
+      return "wave";
+    case StepKind::Point:
+      return "point";
+    case StepKind::Pause:
+      return "pause";
+    case StepKind::Face:
+      return "face";
+    case StepKind::Imitate:
+      return "imitate";
   }
   return "?";
 }
@@ -147,7 +154,8 @@ Scenario Scenario::parse(const std::string& text, const std::string& source, con
   Scenario s;
   s.file = source;
   if (r.check_map(root, "the scenario", {"description", "world", "steps", "repeat"})) {
-    if (auto d = YamlReader::field(root, "description"); d.IsDefined()) r.string(d, "description", "the scenario", s.description);
+    if (auto d = YamlReader::field(root, "description"); d.IsDefined())
+      r.string(d, "description", "the scenario", s.description);
     if (auto w = YamlReader::field(root, "world"); w.IsDefined()) {
       std::string path;
       if (r.string(w, "world", "the scenario", path)) s.world = (folder / path).lexically_normal();
@@ -170,7 +178,8 @@ Scenario Scenario::parse(const std::string& text, const std::string& source, con
     std::string all;
     for (const auto& p : r.problems()) all += (all.empty() ? "" : "\n") + p;
     throw InputError(SourceLocation{source, 0, 0}, "the scenario has " + std::to_string(r.problems().size()) +
-                                                       (r.problems().size() == 1 ? " problem:\n" : " problems:\n") + all);
+                                                       (r.problems().size() == 1 ? " problem:\n" : " problems:\n") +
+                                                       all);
   }
   return s;
 }
@@ -186,8 +195,8 @@ void Scenario::check_names(const std::vector<std::string>& objects, const std::v
   std::vector<std::string> problems;
   const auto unknown = [&](const ScenarioStep& step, const std::string& what, const std::string& name,
                            const std::vector<std::string>& known, const std::string& where_known) {
-    std::string sentence = step.where.str() + ": " + to_string(step.kind) + " names " + what + " '" + name + "', which " +
-                           where_known;
+    std::string sentence =
+        step.where.str() + ": " + to_string(step.kind) + " names " + what + " '" + name + "', which " + where_known;
     if (auto near = nearest_name(name, known)) sentence += " (did you mean '" + *near + "'?)";
     sentence += known.empty() ? "" : "; the known ones are " + joined(known);
     problems.push_back(sentence);
@@ -206,7 +215,7 @@ void Scenario::check_names(const std::vector<std::string>& objects, const std::v
     std::string all;
     for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
     throw InputError(SourceLocation{file, 0, 0}, "the scenario has " + std::to_string(problems.size()) +
-                                                (problems.size() == 1 ? " problem:\n" : " problems:\n") + all);
+                                                     (problems.size() == 1 ? " problem:\n" : " problems:\n") + all);
   }
 }
 

@@ -18,15 +18,15 @@ enum class StepKind { Press, PressAir, Wave, Point, Pause, Face, Imitate };
 
 struct ScenarioStep {
   StepKind kind = StepKind::Pause;
-  std::string object;                             // press, point: the button's id
+  std::string object;                               // press, point: the button's id
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // press_air: where the fingers push (base frame, m)
-  double slip = 0.0;        // press: the hand slides off the cap by this much (m) instead of pushing it down
-  double hold = 0.0;        // press, point: how long the hand stays (s); 0 picks a natural time
-  int cycles = 3;           // wave
-  double seconds = 1.0;     // pause, face, imitate
-  std::string expression;   // face
-  double intensity = 1.0;   // face, in [0, 1]
-  double delay = 0.4;       // imitate: the person's reaction time (s)
+  double slip = 0.0;               // press: the hand slides off the cap by this much (m) instead of pushing it down
+  double hold = 0.0;               // press, point: how long the hand stays (s); 0 picks a natural time
+  int cycles = 3;                  // wave
+  double seconds = 1.0;            // pause, face, imitate
+  std::string expression;          // face
+  double intensity = 1.0;          // face, in [0, 1]
+  double delay = 0.4;              // imitate: the person's reaction time (s)
   double distraction_rate = 0.05;  // imitate: movements that imitate nothing, per second
   SourceLocation where;
 };

@@ -15,11 +15,11 @@
 namespace selfsim::virtual_human {
 
 struct SuitOptions {
-  double offset_deg = 12.0;    // offsets drawn uniformly in [-offset_deg, offset_deg]
-  double gain_spread = 0.15;   // gains in [1 - spread, 1 + spread]
-  double bend = 0.12;          // bends in [-bend, bend]
-  double offset_m = 0.03;      // position offsets in [-offset_m, offset_m]
-  double noise_deg = 0.3;      // standard deviation of the reading noise
+  double offset_deg = 12.0;   // offsets drawn uniformly in [-offset_deg, offset_deg]
+  double gain_spread = 0.15;  // gains in [1 - spread, 1 + spread]
+  double bend = 0.12;         // bends in [-bend, bend]
+  double offset_m = 0.03;     // position offsets in [-offset_m, offset_m]
+  double noise_deg = 0.3;     // standard deviation of the reading noise
   double noise_m = 0.001;
   std::uint64_t suit_seed = 1;  // the suit's character
 };

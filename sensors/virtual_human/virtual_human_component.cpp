@@ -9,21 +9,21 @@
 #include <fstream>
 
 #include "performer.hpp"
-#include "suit.hpp"
 #include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/mocap/mocap_frame.hpp"
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/robot/joint_state.hpp"
 #include "selfsim/robot/model_cache.hpp"
 #include "selfsim/world/virtual_world.hpp"
+#include "suit.hpp"
 
 namespace {
 
 namespace vh = selfsim::virtual_human;
+using nlohmann::json;
 using selfsim::ComponentArgs;
 using selfsim::Error;
 using selfsim::ParamSpec;
-using nlohmann::json;
 
 // Reads the keys of a JSON object parameter into named doubles, refusing unknown keys.
 class JsonFields {
@@ -109,7 +109,8 @@ json default_imitation() {
     const std::string s = side;
     const std::string zone = s + "_arm";
     list.push_back(link((s + "_shoulder_pitch").c_str(), (s + "_shoulder.Xrotation").c_str(), -d, zone.c_str()));
-    list.push_back(link((s + "_shoulder_roll").c_str(), (s + "_shoulder.Zrotation").c_str(), s == "right" ? -d : d, zone.c_str()));
+    list.push_back(
+        link((s + "_shoulder_roll").c_str(), (s + "_shoulder.Zrotation").c_str(), s == "right" ? -d : d, zone.c_str()));
     list.push_back(link((s + "_shoulder_yaw").c_str(), (s + "_shoulder.Yrotation").c_str(), d, zone.c_str()));
     list.push_back(link((s + "_elbow").c_str(), (s + "_elbow.Xrotation").c_str(), -d, zone.c_str()));
     list.push_back(link((s + "_wrist_roll").c_str(), (s + "_wrist.Yrotation").c_str(), d, zone.c_str()));
@@ -156,7 +157,8 @@ std::vector<vh::ImitationLink> imitation_from(const json& j, const std::string& 
 selfsim::mocap::BvhClip recording_skeleton(const vh::Body& body, double frame_time) {
   selfsim::mocap::BvhClip clip;
   for (const auto& j : body.skeleton().joints()) {
-    std::optional<Eigen::Vector3d> end = j.end_site ? std::optional<Eigen::Vector3d>(*j.end_site * 100.0) : std::nullopt;
+    std::optional<Eigen::Vector3d> end =
+        j.end_site ? std::optional<Eigen::Vector3d>(*j.end_site * 100.0) : std::nullopt;
     clip.add_joint(j.name, j.parent, j.offset * 100.0, j.channels, end);
   }
   clip.set_frame_time(frame_time);
@@ -342,7 +344,8 @@ SELFSIM_PLUGIN(virtual_human, "0.1.0") {
   registrar.add<VirtualHuman>(
       "sensor.virtual_human",
       "A simulated person with its own body, a motion-capture suit and a face, playing a scenario in the virtual world",
-      {ParamSpec::Path("scenario", "", "The scenario YAML (configs/scenarios/README.md describes the format)").required(),
+      {ParamSpec::Path("scenario", "", "The scenario YAML (configs/scenarios/README.md describes the format)")
+           .required(),
        ParamSpec::String("world", "world", "The world.virtual component the person's hand and arm are in (\"\": none)"),
        ParamSpec::String("channel", "mocap", "Channel of the suit's MocapFrame readings"),
        ParamSpec::String("face_channel", "face", "Channel of the face tracker's FaceFrame readings"),
@@ -351,16 +354,20 @@ SELFSIM_PLUGIN(virtual_human, "0.1.0") {
        ParamSpec::String("robot_state", "robot.joint_state", "The robot's JointState channel, for imitate steps"),
        ParamSpec::Int("rate_divisor", 1, "Publish a suit reading every Nth tick").range(1, 1000),
        ParamSpec::Int("face_rate_divisor", 3, "Publish a face reading every Nth tick").range(1, 1000),
-       ParamSpec::Json("body", json::object(),
-                       "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
-                       "forearm, hand, hand_thickness, max_lean_deg"),
+       ParamSpec::Json(
+           "body", json::object(),
+           "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
+           "forearm, hand, hand_thickness, max_lean_deg"),
        ParamSpec::Json("suit", json::object(),
                        "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, seed"),
-       ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11), "Where the hand rests, palm down (base frame, m)"),
-       ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions").range(0, 0.5),
+       ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11),
+                       "Where the hand rests, palm down (base frame, m)"),
+       ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions")
+           .range(0, 0.5),
        ParamSpec::Double("face_noise_px", 0.3, "The face tracker's noise per point coordinate (px)").range(0, 50),
-       ParamSpec::Json("imitation", default_imitation(),
-                       "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
+       ParamSpec::Json(
+           "imitation", default_imitation(),
+           "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
        ParamSpec::Path("record_bvh", "", "Write the suit's readings to this BVH file (centimetres) when the run stops"),
        ParamSpec::Bool("stop_at_end", false, "End the run when the scenario is over")});
 }

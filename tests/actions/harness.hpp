@@ -77,10 +77,12 @@ inline void register_test_world(Registry& registry, std::shared_ptr<TestWorld> w
    private:
     std::shared_ptr<TestWorld> world_;
   };
-  TypeInfo info{"world.action_test_world", "A test world for action libraries", Stage::Motor, {},
-                [world](const ComponentArgs&) -> std::unique_ptr<Component> {
-                  return std::make_unique<WorldComponent>(world);
-                }};
+  TypeInfo info{
+      "world.action_test_world",
+      "A test world for action libraries",
+      Stage::Motor,
+      {},
+      [world](const ComponentArgs&) -> std::unique_ptr<Component> { return std::make_unique<WorldComponent>(world); }};
   registry.commit(PluginInfo{"action_test_world", "1.0.0", "", "", "", {info.name}}, nullptr, {info});
 }
 

@@ -27,7 +27,8 @@ inline world::ButtonState button(const std::string& id, double x, double y, bool
 // Red on (lit), green and blue off, as buttons.yaml starts.
 inline world::WorldState state(bool red_on = true, bool blue_on = false) {
   world::WorldState s;
-  s.buttons = {button("blue", 0.34, -0.17, blue_on), button("green", 0.36, -0.30, false), button("red", 0.27, -0.06, red_on)};
+  s.buttons = {button("blue", 0.34, -0.17, blue_on), button("green", 0.36, -0.30, false),
+               button("red", 0.27, -0.06, red_on)};
   return s;
 }
 

@@ -35,10 +35,15 @@ static void add_export_command(CLI::App& bvh) {
     std::vector<std::string> plugin_paths;
   };
   auto options = std::make_shared<Options>();
-  cmd->add_option("SCENARIO", options->scenario, "A scenario YAML (configs/scenarios/)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("SCENARIO", options->scenario, "A scenario YAML (configs/scenarios/)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("OUT", options->out, "The BVH file to write (centimetres, one frame per tick)")->required();
-  cmd->add_option("--rate", options->rate_hz, "Frames per second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
-  cmd->add_option("--seed", options->seed, "The run's seed (the suit's noise, the person's variation)")->capture_default_str();
+  cmd->add_option("--rate", options->rate_hz, "Frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--seed", options->seed, "The run's seed (the suit's noise, the person's variation)")
+      ->capture_default_str();
   cmd->add_option("--max-seconds", options->max_s, "Stop after this long even if the scenario goes on")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -57,31 +62,35 @@ static void add_export_command(CLI::App& bvh) {
           for (const auto& step : root["steps"]) imitates = imitates || (step.IsMap() && step["imitate"]);
         }
       } catch (const YAML::Exception& e) {
-        throw InputError(SourceLocation{scenario.string(), e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
+        throw InputError(SourceLocation{scenario.string(), e.mark.line + 1, e.mark.column + 1},
+                         "malformed YAML: " + e.msg);
       }
       if (imitates) {
-        throw Error(scenario.string() + " imitates the robot, which `bvh export` does not run: record it in a config "
-                                        "with a robot instead (sensor.virtual_human's record_bvh parameter)");
+        throw Error(scenario.string() +
+                    " imitates the robot, which `bvh export` does not run: record it in a config "
+                    "with a robot instead (sensor.virtual_human's record_bvh parameter)");
       }
       const auto quoted = [](const std::string& text) { return nlohmann::json(text).dump(); };
       std::string text = "description: bvh export of " + quoted(scenario.filename().string()) + "\n";
       text += "seed: " + std::to_string(options->seed) + "\n";
-      text += world.empty() ? "plugins: {load: [virtual_human]}\n" : "plugins: {load: [virtual_world, virtual_human]}\n";
-      text += "scheduler: {rate_hz: " + nlohmann::json(options->rate_hz).dump() + ", clock: sim, duration_s: " +
-              nlohmann::json(options->max_s).dump() + "}\n";
+      text +=
+          world.empty() ? "plugins: {load: [virtual_human]}\n" : "plugins: {load: [virtual_world, virtual_human]}\n";
+      text += "scheduler: {rate_hz: " + nlohmann::json(options->rate_hz).dump() +
+              ", clock: sim, duration_s: " + nlohmann::json(options->max_s).dump() + "}\n";
       text += "components:\n";
       if (!world.empty()) {
         text += "  - {name: world, type: world.virtual, params: {file: " + quoted(world) + ", robot: false}}\n";
       }
       text += "  - {name: human, type: sensor.virtual_human, params: {scenario: " + quoted(scenario.string()) +
-              ", world: " + quoted(world.empty() ? "" : "world") + ", stop_at_end: true, record_bvh: " +
-              quoted(fs::absolute(options->out).string()) + "}}\n";
+              ", world: " + quoted(world.empty() ? "" : "world") +
+              ", stop_at_end: true, record_bvh: " + quoted(fs::absolute(options->out).string()) + "}}\n";
       EventLog events;
       events.keep_in_memory();
       RuntimeOptions runtime_options;
       runtime_options.extra_plugin_paths = options->plugin_paths;
       runtime_options.clock = ClockKind::Sim;
-      Runtime runtime(parse_config(text, (scenario.parent_path() / "bvh-export.yaml").string()), events, runtime_options);
+      Runtime runtime(parse_config(text, (scenario.parent_path() / "bvh-export.yaml").string()), events,
+                      runtime_options);
       const std::uint64_t ticks = runtime.run();
       for (const auto& e : events.events()) {
         if (e.type == "component_failed") throw Error(e.payload.value("error", std::string("a component failed")));
@@ -143,16 +152,16 @@ void add_bvh_command(CLI::App& app) {
                 << "\n";
       return;
     }
-    std::cout << options->file << ": " << clip.joints().size() << " joints, " << clip.channel_count()
-              << " channels, " << clip.frame_count() << " frames at " << clip.frame_rate() << " Hz ("
-              << clip.duration() << " s)\n";
+    std::cout << options->file << ": " << clip.joints().size() << " joints, " << clip.channel_count() << " channels, "
+              << clip.frame_count() << " frames at " << clip.frame_rate() << " Hz (" << clip.duration() << " s)\n";
     std::cout << "root path bounds: [" << lo.x() << ", " << lo.y() << ", " << lo.z() << "] .. [" << hi.x() << ", "
               << hi.y() << ", " << hi.z() << "] (file units)\n";
     for (const auto& j : clip.joints()) {
       int depth = 0;
       for (auto p = j.parent; p; p = clip.joints()[*p].parent) ++depth;
       std::cout << std::string(static_cast<std::size_t>(depth) * 2, ' ') << j.name << "  [";
-      for (std::size_t k = 0; k < j.channels.size(); ++k) std::cout << (k ? " " : "") << mocap::to_string(j.channels[k]);
+      for (std::size_t k = 0; k < j.channels.size(); ++k)
+        std::cout << (k ? " " : "") << mocap::to_string(j.channels[k]);
       std::cout << "]" << (j.end_site ? "  (end site)" : "") << "\n";
     }
   });

@@ -46,8 +46,9 @@ void draw(cv::Mat& image, const ps::ImageDetections& detections) {
 void add_camera_command(CLI::App& app) {
   auto* camera = app.add_subcommand("camera", "Look through a configuration's camera");
   camera->require_subcommand(1);
-  auto* cmd = camera->add_subcommand("snapshot", "Run a config's first ticks and write the camera's last frame "
-                                                 "with the vision's detections drawn on it as a PNG");
+  auto* cmd = camera->add_subcommand("snapshot",
+                                     "Run a config's first ticks and write the camera's last frame "
+                                     "with the vision's detections drawn on it as a PNG");
   struct Options {
     std::string config;
     std::string out;
@@ -57,10 +58,13 @@ void add_camera_command(CLI::App& app) {
     std::vector<std::string> plugin_paths;
   };
   auto options = std::make_shared<Options>();
-  cmd->add_option("CONFIG", options->config, "The YAML configuration (with a camera and, for detections, percept.vision)")
+  cmd->add_option("CONFIG", options->config,
+                  "The YAML configuration (with a camera and, for detections, percept.vision)")
       ->required();
   cmd->add_option("OUT", options->out, "The PNG file to write")->required();
-  cmd->add_option("--tick", options->tick, "Run this many ticks first")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--tick", options->tick, "Run this many ticks first")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--channel", options->channel, "The CameraFrame channel")->capture_default_str();
   cmd->add_option("--detections", options->detections, "The vision's detections channel")->capture_default_str();
   cmd->add_option("--plugin-path", options->plugin_paths, "Also search DIR for plugins (repeatable)");
@@ -87,7 +91,8 @@ void add_camera_command(CLI::App& app) {
         throw Error("the frame on channel '" + options->channel + "' is not a " + std::to_string(frame->width) + "x" +
                     std::to_string(frame->height) + " BGR image");
       }
-      cv::Mat image = cv::Mat(frame->height, frame->width, CV_8UC3, const_cast<std::uint8_t*>(frame->pixels.data())).clone();
+      cv::Mat image =
+          cv::Mat(frame->height, frame->width, CV_8UC3, const_cast<std::uint8_t*>(frame->pixels.data())).clone();
       std::size_t drawn = 0;
       if (const ps::ImageDetections* d = detections.latest()) {
         draw(image, *d);
@@ -102,7 +107,8 @@ void add_camera_command(CLI::App& app) {
       } catch (const cv::Exception& e) {
         throw Error("cannot write '" + options->out + "': " + e.err);
       }
-      if (!written) throw Error("cannot write '" + options->out + "' (is the folder there, and does the name end in .png?)");
+      if (!written)
+        throw Error("cannot write '" + options->out + "' (is the folder there, and does the name end in .png?)");
       std::cout << "wrote " << options->out << ": frame of '" << frame->camera << "' at t = " << frame->t << " s, "
                 << drawn << (drawn == 1 ? " detection" : " detections") << "\n";
     } catch (const Exit&) {

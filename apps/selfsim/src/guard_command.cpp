@@ -44,20 +44,22 @@ void add_guard_command(CLI::App& app) {
   auto check_opts = std::make_shared<CheckOptions>();
   auto* check = guard->add_subcommand("check", "Check each pose of a CSV file: ok, self_collision A B, limit JOINT");
   check->add_option("URDF", check_opts->urdf, "The robot's URDF file")->required();
-  check->add_option("--poses", check_opts->poses, "CSV: a header row naming joints, then one pose per row")
-      ->required();
-  check->add_option("--package-path", check_opts->package_paths,
-                    "Where package://NAME/... resolves: NAME=DIR (repeatable)")
+  check->add_option("--poses", check_opts->poses, "CSV: a header row naming joints, then one pose per row")->required();
+  check
+      ->add_option("--package-path", check_opts->package_paths,
+                   "Where package://NAME/... resolves: NAME=DIR (repeatable)")
       ->type_name("NAME=DIR");
   check->add_option("--srdf", check_opts->srdf, "An SRDF whose disable_collisions pairs join the allowed set");
-  check->add_option("--allowed", check_opts->allowed,
-                    "adjacent: only adjacent links (and the SRDF's); computed: also the sampled pairs stored beside "
-                    "the URDF (STEM.allowed.yaml, computed now if absent or stale)")
+  check
+      ->add_option("--allowed", check_opts->allowed,
+                   "adjacent: only adjacent links (and the SRDF's); computed: also the sampled pairs stored beside "
+                   "the URDF (STEM.allowed.yaml, computed now if absent or stale)")
       ->check(CLI::IsMember({"adjacent", "computed"}))
       ->capture_default_str();
   check->add_option("--allowed-file", check_opts->allowed_file, "The computed allowed-collision file to use");
-  check->add_option("--margin", check_opts->margin,
-                    "Safety margin between links in metres; 0 checks true contact (penetration)")
+  check
+      ->add_option("--margin", check_opts->margin,
+                   "Safety margin between links in metres; 0 checks true contact (penetration)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   check->add_flag("--details", check_opts->details, "Add values, bounds and distances to each line");
@@ -116,8 +118,9 @@ void add_guard_command(CLI::App& app) {
   auto* allowed = guard->add_subcommand(
       "allowed", "Compute the allowed-collision set (adjacent, default, always, never) by sampling random poses");
   allowed->add_option("URDF", allowed_opts->urdf, "The robot's URDF file")->required();
-  allowed->add_option("--package-path", allowed_opts->package_paths,
-                      "Where package://NAME/... resolves: NAME=DIR (repeatable)")
+  allowed
+      ->add_option("--package-path", allowed_opts->package_paths,
+                   "Where package://NAME/... resolves: NAME=DIR (repeatable)")
       ->type_name("NAME=DIR");
   allowed->add_option("--samples", allowed_opts->compute.samples, "Random poses to sample")->capture_default_str();
   allowed->add_option("--seed", allowed_opts->compute.seed, "Random seed")->capture_default_str();
@@ -128,7 +131,8 @@ void add_guard_command(CLI::App& app) {
   allowed->callback([o = allowed_opts] {
     const robot::RobotModel model = load_model(o->urdf, o->package_paths);
     const guard::AllowedCollisions set = guard::compute_allowed_collisions(model, o->compute);
-    const std::filesystem::path file = o->out.empty() ? guard::default_allowed_file(o->urdf) : std::filesystem::path(o->out);
+    const std::filesystem::path file =
+        o->out.empty() ? guard::default_allowed_file(o->urdf) : std::filesystem::path(o->out);
     guard::save_allowed_collisions(set, model, o->compute, file);
     std::map<std::string, int> by_reason;
     for (const auto& [a, b, r] : set.pairs()) ++by_reason[r];

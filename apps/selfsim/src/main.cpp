@@ -10,8 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"selfsim: robots that infer what a person is trying to do by using their own actions as the simulator"};
   app.require_subcommand(1);
   std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
-      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
   app.parse_complete_callback([&] { selfsim::set_log_level(log_level); });
 
   selfsim::cli::add_run_command(app);

@@ -62,8 +62,8 @@ struct Options {
 // The joints of a pose graph's pose ("FILE.yaml" for its rest pose, "FILE.yaml:NAME").
 std::vector<double> start_positions(const std::string& spec, const robot::RobotModel& model) {
   std::string file = spec, pose;
-  if (const auto colon = spec.rfind(':'); colon != std::string::npos && colon + 1 < spec.size() &&
-                                          spec.find('/', colon) == std::string::npos) {
+  if (const auto colon = spec.rfind(':');
+      colon != std::string::npos && colon + 1 < spec.size() && spec.find('/', colon) == std::string::npos) {
     file = spec.substr(0, colon);
     pose = spec.substr(colon + 1);
   }
@@ -90,7 +90,8 @@ void run_server(const Options& options) {
     robot::LoadOptions load;
     for (const auto& entry : options.package_paths) robot::add_package_path(load.package_paths, entry);
     server_options.model = std::make_shared<const robot::RobotModel>(robot::RobotModel::load(options.robot, load));
-    if (!options.start_pose.empty()) server_options.initial_positions = start_positions(options.start_pose, *server_options.model);
+    if (!options.start_pose.empty())
+      server_options.initial_positions = start_positions(options.start_pose, *server_options.model);
   } else if (!options.start_pose.empty()) {
     std::cerr << "selfsim motor-server: --start-pose needs the robot (--robot URDF)\n";
     throw Exit{1};

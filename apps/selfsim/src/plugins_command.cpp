@@ -26,22 +26,15 @@ nlohmann::json param_json(const ParamSpec& spec) {
 nlohmann::json type_json(const RegisteredType& t) {
   nlohmann::json params = nlohmann::json::array();
   for (const auto& p : t.info.params) params.push_back(param_json(p));
-  return {{"type", t.info.name},
-          {"summary", t.info.summary},
-          {"stage", to_string(t.info.effective_stage())},
-          {"plugin", t.plugin.name},
-          {"plugin_version", t.plugin.version},
-          {"file", t.plugin.path},
-          {"params", params}};
+  return {
+      {"type", t.info.name},     {"summary", t.info.summary},          {"stage", to_string(t.info.effective_stage())},
+      {"plugin", t.plugin.name}, {"plugin_version", t.plugin.version}, {"file", t.plugin.path},
+      {"params", params}};
 }
 
 nlohmann::json percept_kind_json(const RegisteredExtension& k) {
-  return {{"kind", k.info.name},
-          {"tree_kind", k.info.short_name()},
-          {"summary", k.info.summary},
-          {"plugin", k.plugin.name},
-          {"plugin_version", k.plugin.version},
-          {"file", k.plugin.path}};
+  return {{"kind", k.info.name},     {"tree_kind", k.info.short_name()},   {"summary", k.info.summary},
+          {"plugin", k.plugin.name}, {"plugin_version", k.plugin.version}, {"file", k.plugin.path}};
 }
 
 // The kinds every percept tree has without a plugin, named as plugin kinds are: percept.KIND.
@@ -117,7 +110,9 @@ void add_plugins_command(CLI::App& app) {
         const std::string tree_kind = options->describe.substr(role.size());
         const std::string& summary = standard.find(tree_kind)->summary;
         if (options->json) {
-          std::cout << nlohmann::json{{"kind", options->describe}, {"tree_kind", tree_kind}, {"summary", summary},
+          std::cout << nlohmann::json{{"kind", options->describe},
+                                      {"tree_kind", tree_kind},
+                                      {"summary", summary},
                                       {"plugin", ""}}
                            .dump(2)
                     << "\n";
@@ -141,9 +136,9 @@ void add_plugins_command(CLI::App& app) {
       if (options->json) {
         std::cout << type_json(*type).dump(2) << "\n";
       } else {
-        std::cout << type->info.name << " — " << type->info.summary << "\n  stage " << to_string(type->info.effective_stage())
-                  << ", from plugin " << type->plugin.name << " " << type->plugin.version << " (" << type->plugin.path
-                  << ")\n  parameters:\n";
+        std::cout << type->info.name << " — " << type->info.summary << "\n  stage "
+                  << to_string(type->info.effective_stage()) << ", from plugin " << type->plugin.name << " "
+                  << type->plugin.version << " (" << type->plugin.path << ")\n  parameters:\n";
         print_params(*type);
       }
       return;

@@ -23,8 +23,7 @@ void add_robot_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   auto* info = robot->add_subcommand("info", "Load a URDF with its meshes and print links, joints, limits and meshes");
   info->add_option("URDF", options->urdf, "The robot's URDF file")->required();
-  info->add_option("--package-path", options->package_paths,
-                   "Where package://NAME/... resolves: NAME=DIR (repeatable)")
+  info->add_option("--package-path", options->package_paths, "Where package://NAME/... resolves: NAME=DIR (repeatable)")
       ->type_name("NAME=DIR");
   info->add_flag("--json", options->json, "Print JSON instead of text");
   info->callback([options] {

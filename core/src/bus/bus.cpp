@@ -14,8 +14,8 @@ std::vector<std::string> Bus::wiring_errors() const {
     bool found = false;
     for (const auto& p : producers_) found = found || p.channel == c.channel;
     if (found) continue;
-    std::string sentence = "component '" + c.component + "' consumes channel '" + c.channel +
-                           "', but no component produces it";
+    std::string sentence =
+        "component '" + c.component + "' consumes channel '" + c.channel + "', but no component produces it";
     if (auto near = nearest_name(c.channel, produced)) sentence += " (did you mean '" + *near + "'?)";
     errors.push_back(sentence);
   }

@@ -65,8 +65,10 @@ nlohmann::json scalar_to_json(const YAML::Node& node) {
 nlohmann::json to_json(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: return nullptr;
-    case YAML::NodeType::Scalar: return scalar_to_json(node);
+    case YAML::NodeType::Undefined:
+      return nullptr;
+    case YAML::NodeType::Scalar:
+      return scalar_to_json(node);
     case YAML::NodeType::Sequence: {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& item : node) out.push_back(to_json(item));
@@ -261,8 +263,8 @@ Config parse_config(const std::string& text, const std::string& path) {
         } else if (clock == "real") {
           config.scheduler.clock = ClockKind::Real;
         } else {
-          problems.push_back(at(path, reader.get("clock")).str() + ": 'clock' must be 'sim' or 'real', not '" +
-                             clock + "'");
+          problems.push_back(at(path, reader.get("clock")).str() + ": 'clock' must be 'sim' or 'real', not '" + clock +
+                             "'");
         }
       }
       if (reader.read("duration_s", config.scheduler.duration_s, "a number of seconds") &&
@@ -461,7 +463,9 @@ std::vector<std::string> check_params(const TypeInfo& type, const ComponentConfi
         params.set(raw.key, raw.value.get<std::vector<std::string>>());
         break;
       }
-      case ParamType::Json: params.set(raw.key, raw.value); break;
+      case ParamType::Json:
+        params.set(raw.key, raw.value);
+        break;
     }
   }
   for (const auto& spec : type.params) {

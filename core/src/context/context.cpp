@@ -186,7 +186,8 @@ const Value* Context::lookup_checked(std::string_view key, std::optional<ValueTy
   if (expected) message += " (expected " + std::string(to_string(*expected)) + ", found nothing)";
   if (!resolution.aliases.empty()) message += "; followed " + resolution.aliases + " to no value";
   message += "; searched " + in_quotes(path_);
-  for (const Context* ctx = parent_.get(); ctx != nullptr; ctx = ctx->parent_.get()) message += ", " + in_quotes(ctx->path_);
+  for (const Context* ctx = parent_.get(); ctx != nullptr; ctx = ctx->parent_.get())
+    message += ", " + in_quotes(ctx->path_);
   const std::vector<std::string> keys = visible_keys();
   if (auto near = nearest_name(key, keys)) message += "; did you mean " + in_quotes(*near) + "?";
   if (keys.empty()) {

@@ -22,11 +22,21 @@ std::string quote(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char hex[8];
@@ -47,12 +57,18 @@ std::ostream& operator<<(std::ostream& out, const ObjectRef& ref) { return out <
 
 const char* to_string(ValueType type) noexcept {
   switch (type) {
-    case ValueType::Bool: return "bool";
-    case ValueType::Int: return "int";
-    case ValueType::Double: return "double";
-    case ValueType::String: return "string";
-    case ValueType::Vec3: return "vec3";
-    case ValueType::Object: return "object";
+    case ValueType::Bool:
+      return "bool";
+    case ValueType::Int:
+      return "int";
+    case ValueType::Double:
+      return "double";
+    case ValueType::String:
+      return "string";
+    case ValueType::Vec3:
+      return "vec3";
+    case ValueType::Object:
+      return "object";
   }
   return "?";
 }
@@ -78,10 +94,21 @@ std::string describe(const Value& value) { return to_string(value) + " (" + to_s
 }  // namespace selfsim
 
 // ValueType follows the order of Value's alternatives (type_of relies on it).
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Bool), selfsim::Value>, bool>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Int), selfsim::Value>, std::int64_t>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Double), selfsim::Value>, double>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::String), selfsim::Value>, std::string>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Vec3), selfsim::Value>, Eigen::Vector3d>);
-static_assert(std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Object), selfsim::Value>, selfsim::ObjectRef>);
+static_assert(std::is_same_v<
+              std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Bool), selfsim::Value>, bool>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Int), selfsim::Value>,
+                   std::int64_t>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Double), selfsim::Value>,
+                   double>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::String), selfsim::Value>,
+                   std::string>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Vec3), selfsim::Value>,
+                   Eigen::Vector3d>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<static_cast<std::size_t>(selfsim::ValueType::Object), selfsim::Value>,
+                   selfsim::ObjectRef>);
 static_assert(std::variant_size_v<selfsim::Value> == 6);

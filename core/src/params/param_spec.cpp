@@ -8,14 +8,22 @@ namespace selfsim {
 
 const char* to_string(ParamType type) {
   switch (type) {
-    case ParamType::Bool: return "bool";
-    case ParamType::Int: return "int";
-    case ParamType::Double: return "double";
-    case ParamType::String: return "string";
-    case ParamType::Path: return "path";
-    case ParamType::Vec3: return "vec3";
-    case ParamType::StringList: return "string list";
-    case ParamType::Json: return "yaml";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Double:
+      return "double";
+    case ParamType::String:
+      return "string";
+    case ParamType::Path:
+      return "path";
+    case ParamType::Vec3:
+      return "vec3";
+    case ParamType::StringList:
+      return "string list";
+    case ParamType::Json:
+      return "yaml";
   }
   return "?";
 }

@@ -32,7 +32,8 @@ PluginInfo PluginLoader::load(const std::string& path_in) {
 
   auto entry = reinterpret_cast<selfsim_plugin_entry_fn>(library->symbol(SELFSIM_PLUGIN_ENTRY_SYMBOL));
   if (!entry) {
-    throw Error("'" + path + "' is not a selfsim plugin: it has no entry point " SELFSIM_PLUGIN_ENTRY_SYMBOL
+    throw Error("'" + path +
+                "' is not a selfsim plugin: it has no entry point " SELFSIM_PLUGIN_ENTRY_SYMBOL
                 " (declare one with SELFSIM_PLUGIN(name, \"version\") { ... })");
   }
   const PluginManifest* manifest = entry();

@@ -17,10 +17,10 @@ const std::vector<std::string>& known_roles() {
 
 Stage default_stage_for_role(const std::string& role) {
   static const std::map<std::string, Stage> stages = {
-      {"sensor", Stage::Sense},     {"world", Stage::Sense},      {"percept", Stage::Perceive},
-      {"belief", Stage::Believe},   {"mapper", Stage::Map},       {"segmenter", Stage::Segment},
-      {"matcher", Stage::Match},    {"infer", Stage::Infer},      {"actions", Stage::Act},
-      {"motor", Stage::Motor},      {"guard", Stage::Guard},      {"actuator", Stage::Actuate}};
+      {"sensor", Stage::Sense},   {"world", Stage::Sense}, {"percept", Stage::Perceive},
+      {"belief", Stage::Believe}, {"mapper", Stage::Map},  {"segmenter", Stage::Segment},
+      {"matcher", Stage::Match},  {"infer", Stage::Infer}, {"actions", Stage::Act},
+      {"motor", Stage::Motor},    {"guard", Stage::Guard}, {"actuator", Stage::Actuate}};
   auto it = stages.find(role);
   return it == stages.end() ? Stage::Act : it->second;
 }
@@ -61,8 +61,8 @@ void check_type_name(const std::string& plugin, const TypeInfo& info) {
   for (std::size_t i = 0; i < info.params.size(); ++i) {
     for (std::size_t j = i + 1; j < info.params.size(); ++j) {
       if (info.params[i].name == info.params[j].name) {
-        throw Error("plugin '" + plugin + "' declares parameter '" + info.params[i].name + "' of type '" +
-                    info.name + "' twice");
+        throw Error("plugin '" + plugin + "' declares parameter '" + info.params[i].name + "' of type '" + info.name +
+                    "' twice");
       }
     }
   }
@@ -77,11 +77,10 @@ void check_extension(const std::string& plugin, const ExtensionInfo& info) {
     throw Error("plugin '" + plugin + "' registers extension '" + info.name + "' without naming its extension point");
   }
   const auto dot = info.name.find('.');
-  const bool well_formed = dot != std::string::npos && dot != 0 && dot + 1 < info.name.size() &&
-                           std::all_of(info.name.begin(), info.name.begin() + static_cast<std::ptrdiff_t>(dot),
-                                       is_name_character) &&
-                           std::all_of(info.name.begin() + static_cast<std::ptrdiff_t>(dot) + 1, info.name.end(),
-                                       is_name_character);
+  const bool well_formed =
+      dot != std::string::npos && dot != 0 && dot + 1 < info.name.size() &&
+      std::all_of(info.name.begin(), info.name.begin() + static_cast<std::ptrdiff_t>(dot), is_name_character) &&
+      std::all_of(info.name.begin() + static_cast<std::ptrdiff_t>(dot) + 1, info.name.end(), is_name_character);
   if (!well_formed) {
     throw Error("plugin '" + plugin + "' registers " + info.point + " '" + info.name +
                 "', which is not of the form PREFIX.NAME made of letters, digits and '_'");
@@ -91,9 +90,7 @@ void check_extension(const std::string& plugin, const ExtensionInfo& info) {
   }
 }
 
-std::string from_path(const PluginInfo& plugin) {
-  return plugin.path.empty() ? std::string() : " from " + plugin.path;
-}
+std::string from_path(const PluginInfo& plugin) { return plugin.path.empty() ? std::string() : " from " + plugin.path; }
 
 }  // namespace
 

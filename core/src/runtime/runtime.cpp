@@ -54,8 +54,8 @@ void Runtime::emit_plugin_loaded(const PluginInfo& info) {
 std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& component, std::vector<std::string>& problems) {
   auto type = registry_.find(component.type);
   if (!type) {
-    std::string sentence = component.type_at.str() + ": component '" + component.name + "' has unknown type '" +
-                           component.type + "'";
+    std::string sentence =
+        component.type_at.str() + ": component '" + component.name + "' has unknown type '" + component.type + "'";
     if (auto near = nearest_name(component.type, registry_.type_names())) {
       sentence += " (did you mean '" + *near + "'?)";
     } else {
@@ -120,7 +120,8 @@ void Runtime::prepare() {
 
 std::uint64_t Runtime::run() {
   prepare();
-  if (!config_.plugins.watch.empty() && !watching_) watch_folder(config_.plugins.watch, config_.plugins.watch_interval_s);
+  if (!config_.plugins.watch.empty() && !watching_)
+    watch_folder(config_.plugins.watch, config_.plugins.watch_interval_s);
   const char* clock = config_.scheduler.clock == ClockKind::Real ? "real" : "sim";
   emit("run_started", {{"config", fs::path(config_.path).filename().string()},
                        {"seed", config_.seed},

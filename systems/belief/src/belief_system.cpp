@@ -7,9 +7,12 @@ namespace selfsim::belief_system {
 
 const char* to_string(BeliefEvent::Kind kind) noexcept {
   switch (kind) {
-    case BeliefEvent::Kind::Created: return "created";
-    case BeliefEvent::Kind::Changed: return "changed";
-    case BeliefEvent::Kind::Culled: return "culled";
+    case BeliefEvent::Kind::Created:
+      return "created";
+    case BeliefEvent::Kind::Changed:
+      return "changed";
+    case BeliefEvent::Kind::Culled:
+      return "culled";
   }
   return "changed";
 }
@@ -87,8 +90,10 @@ void BeliefSystem::update(std::span<const PerceptCollection> collections, double
   unplaced_.clear();
   if (gated) {
     for (std::size_t bi = 0; bi < existing; ++bi) {
-      if (const auto& p = order_[bi]->position()) by_x_.emplace_back(p->x(), bi);
-      else unplaced_.push_back(bi);
+      if (const auto& p = order_[bi]->position())
+        by_x_.emplace_back(p->x(), bi);
+      else
+        unplaced_.push_back(bi);
     }
     std::sort(by_x_.begin(), by_x_.end());
   }
@@ -191,8 +196,8 @@ void BeliefSystem::update(std::span<const PerceptCollection> collections, double
     if (b.lit() != old.lit) changed.emplace_back("lit");
     if (b.agent() != old.agent) changed.emplace_back("agent");
     Entry& entry = beliefs_.find(b.id())->second;
-    if (b.position() && (!entry.reported_position ||
-                         (*b.position() - *entry.reported_position).norm() > options_.move_threshold)) {
+    if (b.position() &&
+        (!entry.reported_position || (*b.position() - *entry.reported_position).norm() > options_.move_threshold)) {
       changed.emplace_back("position");
       entry.reported_position = b.position();
     }

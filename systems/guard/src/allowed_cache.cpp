@@ -21,14 +21,16 @@ std::shared_ptr<const AllowedCollisions> AllowedCollisionsCache::allowed(
       set.merge(stored.allowed);
       loaded = true;
     } else {
-      log().warn("{} was computed for another version of {}; computing the allowed set again "
-                  "(regenerate it with `selfsim guard allowed`)",
-                  file.string(), model->source_file().string());
+      log().warn(
+          "{} was computed for another version of {}; computing the allowed set again "
+          "(regenerate it with `selfsim guard allowed`)",
+          file.string(), model->source_file().string());
     }
   } else {
-    log().warn("no allowed-collision file {} for {}; computing the allowed set now "
-                "(store it with `selfsim guard allowed`)",
-                file.string(), model->source_file().string());
+    log().warn(
+        "no allowed-collision file {} for {}; computing the allowed set now "
+        "(store it with `selfsim guard allowed`)",
+        file.string(), model->source_file().string());
   }
   if (!loaded) set.merge(compute_allowed_collisions(*model));
   slot = std::make_shared<const AllowedCollisions>(std::move(set));

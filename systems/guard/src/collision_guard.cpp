@@ -144,10 +144,10 @@ struct CollisionGuard::Impl {
     std::size_t child_link;  // the joint's child link: its origin is on the joint axis
     Eigen::Vector3d axis;    // in the joint (= child link) frame
     Eigen::Index dof;
-    double mult;             // |mimic multiplier| (1 for a degree of freedom)
-    double crude;            // configuration-free bound on the distance of the body from the joint origin
+    double mult;   // |mimic multiplier| (1 for a degree of freedom)
+    double crude;  // configuration-free bound on the distance of the body from the joint origin
     bool prismatic;
-    int axis_kind;           // 0, 1, 2: the axis is +-x, +-y, +-z; -1: general
+    int axis_kind;  // 0, 1, 2: the axis is +-x, +-y, +-z; -1: general
   };
   std::vector<std::vector<PathEntry>> path;
   // Forward kinematics restricted to the links bodies hang from (and their ancestors).
@@ -158,8 +158,8 @@ struct CollisionGuard::Impl {
     Eigen::Index dof;  // -1: fixed
     double mult, offset;
     bool prismatic;
-    int axis_kind = -1;      // 0, 1, 2: the axis is +-x, +-y, +-z (a cheaper rotation); -1: general
-    double axis_sign = 1.0;  // its sign
+    int axis_kind = -1;             // 0, 1, 2: the axis is +-x, +-y, +-z (a cheaper rotation); -1: general
+    double axis_sign = 1.0;         // its sign
     bool translation_only = false;  // origin's rotation is the identity
   };
   std::vector<FkStep> fk;
@@ -208,7 +208,7 @@ struct CollisionGuard::Impl {
   std::vector<Eigen::Isometry3d> safe_links;  // link poses at safe_q
   std::vector<btTransform> safe_bt;
   std::vector<Eigen::Vector3d> safe_centres;  // body bounding-sphere centres at safe_q
-  std::vector<double> pair_lb;                 // per self pair, at safe_q
+  std::vector<double> pair_lb;                // per self pair, at safe_q
   std::vector<double> scratch_self_out;
   std::vector<std::vector<double>> scratch_world_out;
   std::vector<std::vector<double>> scratch_world_lb;
@@ -499,7 +499,8 @@ struct CollisionGuard::Impl {
 
   std::optional<Verdict> nan_check(const Eigen::Ref<const Eigen::VectorXd>& q) const {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
-      if (!std::isfinite(q[i])) return Verdict::make_nan(model->joints()[model->dof_joints()[static_cast<std::size_t>(i)]].name);
+      if (!std::isfinite(q[i]))
+        return Verdict::make_nan(model->joints()[model->dof_joints()[static_cast<std::size_t>(i)]].name);
     }
     return std::nullopt;
   }
@@ -525,8 +526,8 @@ struct CollisionGuard::Impl {
     for (std::size_t j : limited_mimics) {
       const double p = model->joint_position(q, j);
       if (p < joints[j].limits.lower - tol || p > joints[j].limits.upper + tol) {
-        return Verdict::make_limit(joints[j].name, p, p < joints[j].limits.lower ? joints[j].limits.lower
-                                                                                  : joints[j].limits.upper);
+        return Verdict::make_limit(joints[j].name, p,
+                                   p < joints[j].limits.lower ? joints[j].limits.lower : joints[j].limits.upper);
       }
     }
     return std::nullopt;
@@ -585,11 +586,12 @@ struct CollisionGuard::Impl {
 
   Eigen::VectorXd dq_scratch, qs_scratch;
 
-  Verdict motion(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, const std::vector<Eigen::Isometry3d>& link_poses0,
-                 const std::vector<Eigen::Isometry3d>& poses0, const std::vector<btTransform>& bt0,
-                 const std::vector<Eigen::Vector3d>& centres0, const std::vector<double>& self_lb,
-                 const std::vector<std::vector<double>>& world_lb, std::vector<double>& self_out,
-                 std::vector<std::vector<double>>& world_out, double self_margin, bool sweep) {
+  Verdict motion(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1,
+                 const std::vector<Eigen::Isometry3d>& link_poses0, const std::vector<Eigen::Isometry3d>& poses0,
+                 const std::vector<btTransform>& bt0, const std::vector<Eigen::Vector3d>& centres0,
+                 const std::vector<double>& self_lb, const std::vector<std::vector<double>>& world_lb,
+                 std::vector<double>& self_out, std::vector<std::vector<double>>& world_out, double self_margin,
+                 bool sweep) {
     const std::size_t nb = infos.size();
     // The poses at q1, incrementally from q0's (links whose joints did not move keep theirs).
     place_from(q1, q0, link_poses0, poses0, bt0, centres0, links1, poses1, bt1, centres1);
@@ -614,7 +616,8 @@ struct CollisionGuard::Impl {
         D_done[i] = 1;
         continue;
       }
-      e_body[i] = rigid_displacement(poses0[i].linear(), poses1[i].linear(), centres0[i], centres1[i], shapes[i].radius);
+      e_body[i] =
+          rigid_displacement(poses0[i].linear(), poses1[i].linear(), centres0[i], centres1[i], shapes[i].radius);
       D_done[i] = 0;
       if (!sweep) continue;
       double Dc = 0.0;
@@ -637,7 +640,8 @@ struct CollisionGuard::Impl {
       for (std::size_t k = 0; k < n; ++k) {
         const PathEntry& e = path[i][k];
         const Eigen::Isometry3d& J = link_poses0[e.child_link];
-        const Eigen::Vector3d ax = e.axis_kind >= 0 ? Eigen::Vector3d(J.linear().col(e.axis_kind)) : J.linear() * e.axis;
+        const Eigen::Vector3d ax =
+            e.axis_kind >= 0 ? Eigen::Vector3d(J.linear().col(e.axis_kind)) : J.linear() * e.axis;
         pref[k + 1] = (c - J.translation()).cross(ax).norm();
       }
       double D = 0.0;
@@ -966,7 +970,8 @@ Verdict CollisionGuard::check_motion(const Eigen::Ref<const Eigen::VectorXd>& q0
   world_lb.assign(I.objects.size(), std::vector<double>(I.infos.size(), -kInf));
   std::vector<double> self_out;
   std::vector<std::vector<double>> world_out;
-  return I.motion(q0, q1, links0, poses0, bt0, centres0, self_lb, world_lb, self_out, world_out, I.options.margin, true);
+  return I.motion(q0, q1, links0, poses0, bt0, centres0, self_lb, world_lb, self_out, world_out, I.options.margin,
+                  true);
 }
 
 CollisionGuard::Closest CollisionGuard::closest_pair(const Eigen::Ref<const Eigen::VectorXd>& q) {

@@ -5,10 +5,10 @@
 #error "selfsim links only Bullet's double-precision build: BT_USE_DOUBLE_PRECISION must be defined"
 #endif
 
+#include <LinearMath/btConvexHullComputer.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
-#include <LinearMath/btConvexHullComputer.h>
 #include <cmath>
 
 namespace selfsim::guard {

@@ -71,8 +71,9 @@ PoseTable parse_pose_csv(const std::string& text, const std::string& source, con
       continue;
     }
     if (fields.size() != table.columns.size()) {
-      throw InputError({source, line_no}, "this row has " + std::to_string(fields.size()) + " values; the header names " +
-                                              std::to_string(table.columns.size()) + " joints");
+      throw InputError({source, line_no}, "this row has " + std::to_string(fields.size()) +
+                                              " values; the header names " + std::to_string(table.columns.size()) +
+                                              " joints");
     }
     Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof()));
     for (std::size_t k = 0; k < fields.size(); ++k) {

@@ -4,24 +4,33 @@ namespace selfsim::guard {
 
 const char* to_string(VerdictKind kind) {
   switch (kind) {
-    case VerdictKind::Ok: return "ok";
-    case VerdictKind::Nan: return "nan";
-    case VerdictKind::Limit: return "limit";
-    case VerdictKind::Velocity: return "velocity";
-    case VerdictKind::SelfCollision: return "self_collision";
-    case VerdictKind::WorldCollision: return "world_collision";
+    case VerdictKind::Ok:
+      return "ok";
+    case VerdictKind::Nan:
+      return "nan";
+    case VerdictKind::Limit:
+      return "limit";
+    case VerdictKind::Velocity:
+      return "velocity";
+    case VerdictKind::SelfCollision:
+      return "self_collision";
+    case VerdictKind::WorldCollision:
+      return "world_collision";
   }
   return "unknown";
 }
 
 std::string Verdict::str() const {
   switch (kind) {
-    case VerdictKind::Ok: return "ok";
+    case VerdictKind::Ok:
+      return "ok";
     case VerdictKind::Nan:
     case VerdictKind::Limit:
-    case VerdictKind::Velocity: return std::string(to_string(kind)) + " " + joint;
+    case VerdictKind::Velocity:
+      return std::string(to_string(kind)) + " " + joint;
     case VerdictKind::SelfCollision:
-    case VerdictKind::WorldCollision: return std::string(to_string(kind)) + " " + body_a + " " + body_b;
+    case VerdictKind::WorldCollision:
+      return std::string(to_string(kind)) + " " + body_a + " " + body_b;
   }
   return "unknown";
 }
@@ -30,8 +39,11 @@ nlohmann::json Verdict::to_json() const {
   nlohmann::json j;
   j["reason"] = to_string(kind);
   switch (kind) {
-    case VerdictKind::Ok: break;
-    case VerdictKind::Nan: j["joint"] = joint; break;
+    case VerdictKind::Ok:
+      break;
+    case VerdictKind::Nan:
+      j["joint"] = joint;
+      break;
     case VerdictKind::Limit:
     case VerdictKind::Velocity:
       j["joint"] = joint;

@@ -217,7 +217,8 @@ void parse_joint(Tokens& tokens, std::vector<BvhJoint>& joints, std::size_t& cha
 std::size_t parse_hierarchy_and_motion_header(Tokens& tokens, BvhClip& clip, std::vector<BvhJoint>& joints,
                                               std::size_t& channel_count, double& frame_time) {
   const Token& first = tokens.take("HIERARCHY");
-  if (first.text != "HIERARCHY") tokens.fail(first, "a BVH file starts with HIERARCHY, not '" + std::string(first.text) + "'");
+  if (first.text != "HIERARCHY")
+    tokens.fail(first, "a BVH file starts with HIERARCHY, not '" + std::string(first.text) + "'");
   (void)clip;
   bool any_root = false;
   while (true) {
@@ -234,7 +235,8 @@ std::size_t parse_hierarchy_and_motion_header(Tokens& tokens, BvhClip& clip, std
   const Token& motion = tokens.take("MOTION");
   if (!any_root) tokens.fail(motion, "the HIERARCHY has no ROOT joint");
   const Token& frames = tokens.take("Frames:");
-  if (frames.text != "Frames:") tokens.fail(frames, "expected 'Frames:' after MOTION, found '" + std::string(frames.text) + "'");
+  if (frames.text != "Frames:")
+    tokens.fail(frames, "expected 'Frames:' after MOTION, found '" + std::string(frames.text) + "'");
   const Token& count_token = tokens.take("a frame count");
   double count = 0;
   if (!Tokens::parse_double(count_token.text, count) || count < 0 || count != std::floor(count)) {
@@ -244,8 +246,8 @@ std::size_t parse_hierarchy_and_motion_header(Tokens& tokens, BvhClip& clip, std
   tokens.expect("Time:");
   const Token& time_token = tokens.take("the frame time");
   if (!Tokens::parse_double(time_token.text, frame_time) || !(frame_time > 0)) {
-    tokens.fail(time_token, "the frame time must be a positive number of seconds, not '" +
-                                std::string(time_token.text) + "'");
+    tokens.fail(time_token,
+                "the frame time must be a positive number of seconds, not '" + std::string(time_token.text) + "'");
   }
   return static_cast<std::size_t>(count);
 }
@@ -272,8 +274,10 @@ BvhClip BvhClip::parse(std::string_view text, const std::string& source) {
   Tokens tokens(text.substr(0, header_end), source);
   const std::size_t declared =
       parse_hierarchy_and_motion_header(tokens, clip, clip.joints_, clip.channel_count_, clip.frame_time_);
-  if (const Token* extra = tokens.peek()) tokens.fail(*extra, "frame values must start on the line after 'Frame Time:'");
-  int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(header_end), '\n'));
+  if (const Token* extra = tokens.peek())
+    tokens.fail(*extra, "frame values must start on the line after 'Frame Time:'");
+  int line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(header_end), '\n'));
   clip.values_.reserve(declared * clip.channel_count_);
   std::vector<double> row;
   row.reserve(clip.channel_count_);
@@ -301,15 +305,16 @@ BvhClip BvhClip::parse(std::string_view text, const std::string& source) {
         if (i == std::string_view::npos) break;
       }
       if (count != clip.channel_count_) {
-        tokens.fail(line, column, "frame " + std::to_string(frames + 1) + " has " + std::to_string(count) +
-                                      " values, but the hierarchy declares " + std::to_string(clip.channel_count_) +
-                                      " channels");
+        tokens.fail(line, column,
+                    "frame " + std::to_string(frames + 1) + " has " + std::to_string(count) +
+                        " values, but the hierarchy declares " + std::to_string(clip.channel_count_) + " channels");
       }
       std::size_t bad_at = first;
       while (bad_at != std::string_view::npos) {  // the first whole value that is the bad one
         const auto end_of_value = current.find_first_of(" \t\r", bad_at);
         if (current.substr(bad_at, end_of_value - bad_at) == bad) break;
-        bad_at = end_of_value == std::string_view::npos ? end_of_value : current.find_first_not_of(" \t\r", end_of_value);
+        bad_at =
+            end_of_value == std::string_view::npos ? end_of_value : current.find_first_not_of(" \t\r", end_of_value);
       }
       tokens.fail(line, bad_at == std::string_view::npos ? column : static_cast<int>(bad_at) + 1,
                   "frame " + std::to_string(frames + 1) + " has '" + bad + "', which is not a finite number");
@@ -319,8 +324,9 @@ BvhClip BvhClip::parse(std::string_view text, const std::string& source) {
     ++frames;
   }
   if (frames < declared) {
-    tokens.fail(last_frame_line, 0, "the file declares " + std::to_string(declared) + " frames but has only " +
-                                        std::to_string(frames) + " (truncated?)");
+    tokens.fail(last_frame_line, 0,
+                "the file declares " + std::to_string(declared) + " frames but has only " + std::to_string(frames) +
+                    " (truncated?)");
   }
   return clip;
 }
@@ -348,8 +354,7 @@ std::span<const double> BvhClip::frame(std::size_t index) const {
   return std::span<const double>(values_).subspan(index * channel_count_, channel_count_);
 }
 
-FrameCheck BvhClip::read_frame(std::string_view line, std::vector<double>& values,
-                              std::string* bad_token) const {
+FrameCheck BvhClip::read_frame(std::string_view line, std::vector<double>& values, std::string* bad_token) const {
   values.clear();
   std::size_t i = 0;
   while (i < line.size()) {
@@ -374,8 +379,10 @@ std::vector<double> BvhClip::parse_frame(std::string_view line, const SourceLoca
   values.reserve(channel_count_);
   std::string bad;
   switch (read_frame(line, values, &bad)) {
-    case FrameCheck::Ok: return values;
-    case FrameCheck::NonNumber: throw BvhError(where, "frame value '" + bad + "' is not a finite number");
+    case FrameCheck::Ok:
+      return values;
+    case FrameCheck::NonNumber:
+      throw BvhError(where, "frame value '" + bad + "' is not a finite number");
     case FrameCheck::WrongCount:
       throw BvhError(where, "a frame has " + std::to_string(values.size()) + " values, but the hierarchy declares " +
                                 std::to_string(channel_count_) + " channels");
@@ -425,12 +432,24 @@ Eigen::Isometry3d BvhClip::local_transform(std::span<const double> values, std::
   for (std::size_t k = 0; k < joint.channels.size(); ++k) {
     const double v = values[joint.first_channel + k];
     switch (joint.channels[k]) {
-      case BvhChannel::Xposition: position.x() = v; break;
-      case BvhChannel::Yposition: position.y() = v; break;
-      case BvhChannel::Zposition: position.z() = v; break;
-      case BvhChannel::Xrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitX()); break;
-      case BvhChannel::Yrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitY()); break;
-      case BvhChannel::Zrotation: rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitZ()); break;
+      case BvhChannel::Xposition:
+        position.x() = v;
+        break;
+      case BvhChannel::Yposition:
+        position.y() = v;
+        break;
+      case BvhChannel::Zposition:
+        position.z() = v;
+        break;
+      case BvhChannel::Xrotation:
+        rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitX());
+        break;
+      case BvhChannel::Yrotation:
+        rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitY());
+        break;
+      case BvhChannel::Zrotation:
+        rotation = rotation * Eigen::AngleAxisd(v * kDegrees, Eigen::Vector3d::UnitZ());
+        break;
     }
   }
   t.translation() = position;
@@ -494,8 +513,7 @@ std::string BvhClip::to_text() const {
     for (std::size_t child : children[j]) self(self, child, depth + 1);
     if (joint.end_site) {
       out += indent + "  End Site\n" + indent + "  {\n" + indent + "    OFFSET " + number_text(joint.end_site->x()) +
-             " " + number_text(joint.end_site->y()) + " " + number_text(joint.end_site->z()) + "\n" + indent +
-             "  }\n";
+             " " + number_text(joint.end_site->y()) + " " + number_text(joint.end_site->z()) + "\n" + indent + "  }\n";
     }
     out += indent + "}\n";
   };

@@ -10,7 +10,8 @@ SuitMapping::SuitMapping(const BvhClip& clip, const std::map<std::string, std::s
   for (const auto& j : clip.joints()) names.push_back(j.name);
   for (const auto& [file_joint, suit_segment] : joint_map) {
     if (!clip.find_joint(file_joint)) {
-      std::string sentence = "the joint map names joint '" + file_joint + "', which " + clip.source() + " does not have";
+      std::string sentence =
+          "the joint map names joint '" + file_joint + "', which " + clip.source() + " does not have";
       if (auto near = nearest_name(file_joint, names)) sentence += " (did you mean '" + *near + "'?)";
       throw Error(sentence);
     }

@@ -57,7 +57,8 @@ BlendedPose::BlendedPose(std::string name, std::vector<ParameterRange> ranges, s
   }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
   if (lu.rank() < m) {
-    throw MotorError("blended pose '" + name_ + "': the examples' parameters lie on a line or plane of lower "
+    throw MotorError("blended pose '" + name_ +
+                     "': the examples' parameters lie on a line or plane of lower "
                      "dimension than the parameters, so they cannot blend over all of them");
   }
   // weights(p) = first n rows of A^-1 applied to [phi(p); p; 1] (A is symmetric).

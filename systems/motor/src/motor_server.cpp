@@ -104,8 +104,9 @@ MotorServer::MotorServer(MotorServerOptions options) : options_(std::move(option
     joints_ = options_.joints;
   }
   if (joints_ == 0) {
-    throw Error("the motor server needs to know how many joints it drives: give it a robot model with at least "
-                "one degree of freedom or a joint count");
+    throw Error(
+        "the motor server needs to know how many joints it drives: give it a robot model with at least "
+        "one degree of freedom or a joint count");
   }
   if (joints_ > udp::kMaxJoints) {
     throw Error("the motor server cannot drive " + std::to_string(joints_) + " joints; the protocol allows " +
@@ -171,8 +172,8 @@ std::string MotorServer::refuse_command(const std::vector<double>& positions) co
     if (positions[i] < lower[k] - kTolerance || positions[i] > upper[k] + kTolerance) {
       const std::string joint = options_.model->joints()[options_.model->dof_joints()[i]].name;
       std::ostringstream out;
-      out << "joint '" << joint << "' at " << positions[i] << " is outside its limits [" << lower[k] << ", "
-          << upper[k] << "]";
+      out << "joint '" << joint << "' at " << positions[i] << " is outside its limits [" << lower[k] << ", " << upper[k]
+          << "]";
       return out.str();
     }
   }
@@ -220,8 +221,7 @@ void MotorServer::handle(const std::uint8_t* data, std::size_t size, const socka
     if (!decoded.ok()) {
       const std::string reason = udp::to_string(decoded.error);
       stats_.malformed[reason]++;
-      warn_once(reason, "dropped a packet from " + endpoint(from) +
-                            ": " + decoded.detail);
+      warn_once(reason, "dropped a packet from " + endpoint(from) + ": " + decoded.detail);
       return;
     }
     const udp::Packet& p = decoded.packet;
@@ -242,7 +242,8 @@ void MotorServer::handle(const std::uint8_t* data, std::size_t size, const socka
         stats_.rejected["unexpected_kind"]++;
         warn_once("unexpected_kind", "dropped a state packet: a motor server receives commands, not states");
         return;
-      case udp::PacketKind::Command: break;
+      case udp::PacketKind::Command:
+        break;
     }
     if (p.positions.size() != joints_) {
       stats_.rejected["wrong_joint_count"]++;
@@ -300,8 +301,8 @@ void MotorServer::check_hold(double now) {
   stats_.holding = true;
   stats_.holds++;
   std::fill(velocities_.begin(), velocities_.end(), 0.0);
-  log().info("motor server: no command for {} s; holding position (last applied command {})",
-             options_.hold_after_s, stats_.last_applied_sequence);
+  log().info("motor server: no command for {} s; holding position (last applied command {})", options_.hold_after_s,
+             stats_.last_applied_sequence);
 }
 
 void MotorServer::poll(double timeout_s) {

@@ -9,10 +9,14 @@ MotorError::~MotorError() = default;
 
 const char* to_string(PlayState state) noexcept {
   switch (state) {
-    case PlayState::Queued: return "queued";
-    case PlayState::Running: return "running";
-    case PlayState::Succeeded: return "succeeded";
-    case PlayState::Failed: return "failed";
+    case PlayState::Queued:
+      return "queued";
+    case PlayState::Running:
+      return "running";
+    case PlayState::Succeeded:
+      return "succeeded";
+    case PlayState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -22,8 +26,8 @@ MotorSystem::MotorSystem(std::shared_ptr<const PoseGraph> graph, std::shared_ptr
     : graph_(std::move(graph)), model_(std::move(model)), options_(options) {
   if (!graph_ || !model_) throw MotorError("the Motor System needs a pose graph and a robot model");
   if (graph_->dof() != model_->dof()) {
-    throw MotorError("the pose graph was read for " + std::to_string(graph_->dof()) + " degrees of freedom, the robot " +
-                     model_->name() + " has " + std::to_string(model_->dof()));
+    throw MotorError("the pose graph was read for " + std::to_string(graph_->dof()) +
+                     " degrees of freedom, the robot " + model_->name() + " has " + std::to_string(model_->dof()));
   }
   if (!(options_.speed > 0.0 && options_.speed <= 1.0)) throw MotorError("the Motor System's speed must be in (0, 1]");
   current_ = graph_->poses()[graph_->rest()].configuration;

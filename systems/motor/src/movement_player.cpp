@@ -14,8 +14,8 @@ MovementPlayer::MovementPlayer(const PoseGraph& graph, const robot::RobotModel& 
                      parameters, speed) {}
 
 MovementPlayer MovementPlayer::to_pose(const PoseGraph& graph, const robot::RobotModel& model, std::size_t pose,
-                                       const Eigen::Ref<const Eigen::VectorXd>& start,
-                                       const PoseParameters& parameters, double speed, double hold) {
+                                       const Eigen::Ref<const Eigen::VectorXd>& start, const PoseParameters& parameters,
+                                       double speed, double hold) {
   MovementStep step;
   step.pose = pose;
   step.duration = 0.5;
@@ -42,7 +42,8 @@ MovementPlayer::MovementPlayer(const PoseGraph& graph, const robot::RobotModel& 
     }
     double needed = 0.0;
     for (Eigen::Index j = 0; j < q.size(); ++j) {
-      if (std::isfinite(vmax[j]) && vmax[j] > 0.0) needed = std::max(needed, std::abs(q[j] - previous[j]) / (speed * vmax[j]));
+      if (std::isfinite(vmax[j]) && vmax[j] > 0.0)
+        needed = std::max(needed, std::abs(q[j] - previous[j]) / (speed * vmax[j]));
     }
     durations_.push_back(std::max(step.duration, needed * peak_speed_factor(step.interpolation)));
     targets_.push_back(q);
@@ -68,8 +69,10 @@ bool MovementPlayer::advance(double dt, Eigen::Ref<Eigen::VectorXd> target) {
   const Eigen::VectorXd& from = step_ == 0 ? start_ : targets_[step_ - 1];
   const double f = interpolate(steps_[step_].interpolation, std::min(1.0, t_ / durations_[step_]));
   // At the pose itself, exactly: from + (to - from) can differ from `to` in the last bit.
-  if (f >= 1.0) target = to;
-  else target = from + f * (to - from);
+  if (f >= 1.0)
+    target = to;
+  else
+    target = from + f * (to - from);
   return !finished_;
 }
 

@@ -15,9 +15,12 @@ namespace selfsim::motor_system {
 
 const char* to_string(Interpolation interpolation) noexcept {
   switch (interpolation) {
-    case Interpolation::MinimumJerk: return "minimum_jerk";
-    case Interpolation::Smooth: return "smooth";
-    case Interpolation::Linear: return "linear";
+    case Interpolation::MinimumJerk:
+      return "minimum_jerk";
+    case Interpolation::Smooth:
+      return "smooth";
+    case Interpolation::Linear:
+      return "linear";
   }
   return "?";
 }
@@ -25,18 +28,24 @@ const char* to_string(Interpolation interpolation) noexcept {
 double interpolate(Interpolation interpolation, double tau) noexcept {
   tau = std::clamp(tau, 0.0, 1.0);
   switch (interpolation) {
-    case Interpolation::MinimumJerk: return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-    case Interpolation::Smooth: return tau * tau * (3.0 - 2.0 * tau);
-    case Interpolation::Linear: return tau;
+    case Interpolation::MinimumJerk:
+      return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+    case Interpolation::Smooth:
+      return tau * tau * (3.0 - 2.0 * tau);
+    case Interpolation::Linear:
+      return tau;
   }
   return tau;
 }
 
 double peak_speed_factor(Interpolation interpolation) noexcept {
   switch (interpolation) {
-    case Interpolation::MinimumJerk: return 1.875;
-    case Interpolation::Smooth: return 1.5;
-    case Interpolation::Linear: return 1.0;
+    case Interpolation::MinimumJerk:
+      return 1.875;
+    case Interpolation::Smooth:
+      return 1.5;
+    case Interpolation::Linear:
+      return 1.0;
   }
   return 1.0;
 }
@@ -146,7 +155,8 @@ class PoseGraphReader {
     if (!root.IsMap()) fail(root, "a pose graph file must be a mapping with poses and movements");
     check_keys(root, {"robot", "rest", "poses", "blended", "babbling", "movements"}, "the pose graph");
     const YAML::Node poses = root["poses"];
-    if (!poses || !poses.IsMap() || poses.size() == 0) fail(root, "the pose graph needs a 'poses' mapping with at least one pose");
+    if (!poses || !poses.IsMap() || poses.size() == 0)
+      fail(root, "the pose graph needs a 'poses' mapping with at least one pose");
     // Fixed poses may build on one another ('base'), so read them in dependency order.
     for (const auto& kv : poses) declare(kv.first, g);
     // Joints a pose does not name keep the rest pose's values, so the rest pose comes first.
@@ -227,7 +237,8 @@ class PoseGraphReader {
       const auto dof = model_.find_dof(joint);
       if (!dof) {
         // A fixed or mimic joint is a joint of the robot, however close its name is to another's.
-        if (model_.find_joint(joint)) fail(kv.first, owner + ": joint '" + joint + "' does not move on its own (fixed or mimic)");
+        if (model_.find_joint(joint))
+          fail(kv.first, owner + ": joint '" + joint + "' does not move on its own (fixed or mimic)");
         std::string message = owner + ": unknown joint '" + joint + "' (robot " + model_.name() + ")";
         if (auto near = nearest_name(joint, model_.dof_names())) message += " (did you mean '" + *near + "'?)";
         fail(kv.first, message);
@@ -258,7 +269,8 @@ class PoseGraphReader {
       check_keys(node, {"base", "joints"}, "pose '" + name + "'");
       if (node["base"]) {
         // Every other pose starts from the rest pose, so the rest pose cannot start from one.
-        if (name == rest_name_) fail(node["base"], "the rest pose '" + name + "' cannot have a base: the other poses start from it");
+        if (name == rest_name_)
+          fail(node["base"], "the rest pose '" + name + "' cannot have a base: the other poses start from it");
         const std::string base_name = scalar(node["base"], "base");
         const std::size_t b = pose_ref(node["base"], base_name, g);
         resolve(base_name, poses, g);
@@ -281,9 +293,11 @@ class PoseGraphReader {
     std::vector<ParameterRange> ranges;
     for (const auto& kv : params) {
       const YAML::Node& r = kv.second;
-      if (!r.IsSequence() || r.size() != 2) fail(r, owner + ": the range of '" + kv.first.as<std::string>() + "' must be [lower, upper]");
+      if (!r.IsSequence() || r.size() != 2)
+        fail(r, owner + ": the range of '" + kv.first.as<std::string>() + "' must be [lower, upper]");
       ParameterRange range{kv.first.as<std::string>(), number(r[0], "a range bound"), number(r[1], "a range bound")};
-      if (!(range.upper > range.lower)) fail(r, owner + ": the range of '" + range.name + "' is empty (lower >= upper)");
+      if (!(range.upper > range.lower))
+        fail(r, owner + ": the range of '" + range.name + "' is empty (lower >= upper)");
       ranges.push_back(range);
     }
     Eigen::VectorXd base = rest_configuration(g);
@@ -309,7 +323,8 @@ class PoseGraphReader {
       ex.parameters.resize(static_cast<Eigen::Index>(ranges.size()));
       for (std::size_t k = 0; k < ranges.size(); ++k) {
         const double v = number(at[k], where + ": " + ranges[k].name);
-        if (v < ranges[k].lower || v > ranges[k].upper) fail(at[k], where + ": " + ranges[k].name + " is outside its range");
+        if (v < ranges[k].lower || v > ranges[k].upper)
+          fail(at[k], where + ": " + ranges[k].name + " is outside its range");
         ex.parameters[static_cast<Eigen::Index>(k)] = v;
       }
       if (!e["joints"]) fail(e, where + " needs 'joints'");
@@ -327,7 +342,8 @@ class PoseGraphReader {
     if (!node.IsMap()) fail(node, "'babbling' must be a mapping from zones to lists of poses");
     for (const auto& kv : node) {
       const std::string zone = kv.first.as<std::string>();
-      if (!kv.second.IsSequence() || kv.second.size() == 0) fail(kv.second, "babbling zone '" + zone + "' needs a list of poses");
+      if (!kv.second.IsSequence() || kv.second.size() == 0)
+        fail(kv.second, "babbling zone '" + zone + "' needs a list of poses");
       auto& list = g.babbling_[zone];
       for (const auto& item : kv.second) {
         const std::size_t p = pose_ref(item, scalar(item, "a babbling pose"), g);
@@ -343,7 +359,8 @@ class PoseGraphReader {
     m.name = key.as<std::string>();
     const std::string owner = "movement '" + m.name + "'";
     if (g.find_movement(m.name)) fail(key, owner + " is defined twice");
-    if (!node.IsMap()) fail(node.IsNull() ? key : node, owner + " must be a mapping with a 'path'");  // a null node marks the next token
+    if (!node.IsMap())
+      fail(node.IsNull() ? key : node, owner + " must be a mapping with a 'path'");  // a null node marks the next token
     check_keys(node, {"zone", "doc", "contacts", "path"}, owner);
     if (node["zone"]) m.zone = scalar(node["zone"], "zone");
     if (node["doc"]) m.doc = scalar(node["doc"], "doc");
@@ -362,7 +379,8 @@ class PoseGraphReader {
       }
     }
     const YAML::Node path = node["path"];
-    if (!path || !path.IsSequence() || path.size() == 0) fail(path ? path : node, owner + " has no path: give 'path', a list of steps");
+    if (!path || !path.IsSequence() || path.size() == 0)
+      fail(path ? path : node, owner + " has no path: give 'path', a list of steps");
     for (std::size_t i = 0; i < path.size(); ++i) {
       const YAML::Node s = path[i];
       const std::string where = owner + ", step " + std::to_string(i + 1);
@@ -384,9 +402,12 @@ class PoseGraphReader {
         if (s["interpolation"]) {
           const std::string kind = scalar(s["interpolation"], "interpolation");
           const std::vector<std::string> kinds{"minimum_jerk", "smooth", "linear"};
-          if (kind == "minimum_jerk") step.interpolation = Interpolation::MinimumJerk;
-          else if (kind == "smooth") step.interpolation = Interpolation::Smooth;
-          else if (kind == "linear") step.interpolation = Interpolation::Linear;
+          if (kind == "minimum_jerk")
+            step.interpolation = Interpolation::MinimumJerk;
+          else if (kind == "smooth")
+            step.interpolation = Interpolation::Smooth;
+          else if (kind == "linear")
+            step.interpolation = Interpolation::Linear;
           else {
             std::string message = where + ": unknown interpolation '" + kind + "' (minimum_jerk, smooth or linear)";
             fail(s["interpolation"], message);
@@ -398,7 +419,8 @@ class PoseGraphReader {
       const Pose& pose = g.poses_[step.pose];
       if (pose.blended()) {
         for (const auto& r : pose.blend->ranges()) {
-          if (std::find(m.parameters.begin(), m.parameters.end(), r.name) == m.parameters.end()) m.parameters.push_back(r.name);
+          if (std::find(m.parameters.begin(), m.parameters.end(), r.name) == m.parameters.end())
+            m.parameters.push_back(r.name);
         }
       }
       m.steps.push_back(step);
@@ -422,8 +444,9 @@ PoseGraph PoseGraph::parse(const std::string& yaml, const std::string& source, c
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw InputError(SourceLocation{source, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-                     "malformed YAML: " + e.msg);
+    throw InputError(
+        SourceLocation{source, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+        "malformed YAML: " + e.msg);
   }
   return PoseGraphReader(source, model).read(root);
 }

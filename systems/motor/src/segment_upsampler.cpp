@@ -10,11 +10,16 @@ namespace selfsim::motor_system {
 
 const char* to_string(PushResult result) {
   switch (result) {
-    case PushResult::Queued: return "queued";
-    case PushResult::Repeated: return "repeated";
-    case PushResult::Discontinuous: return "discontinuous";
-    case PushResult::WrongSize: return "wrong_size";
-    case PushResult::Overflow: return "overflow";
+    case PushResult::Queued:
+      return "queued";
+    case PushResult::Repeated:
+      return "repeated";
+    case PushResult::Discontinuous:
+      return "discontinuous";
+    case PushResult::WrongSize:
+      return "wrong_size";
+    case PushResult::Overflow:
+      return "overflow";
   }
   return "unknown";
 }

@@ -60,9 +60,12 @@ std::size_t values_size(PacketKind kind, std::uint32_t joints) {
   const std::size_t n = joints;
   switch (kind) {
     case PacketKind::Hello:
-    case PacketKind::Heartbeat: return 0;
-    case PacketKind::Command: return 8 * n + kCommandTrailerSize;
-    case PacketKind::State: return 16 * n + kStateStatusSize;
+    case PacketKind::Heartbeat:
+      return 0;
+    case PacketKind::Command:
+      return 8 * n + kCommandTrailerSize;
+    case PacketKind::State:
+      return 16 * n + kStateStatusSize;
   }
   return 0;
 }
@@ -80,25 +83,38 @@ DecodeResult refuse(PacketError error, std::string detail) {
 
 const char* to_string(PacketKind kind) {
   switch (kind) {
-    case PacketKind::Hello: return "hello";
-    case PacketKind::Command: return "command";
-    case PacketKind::Heartbeat: return "heartbeat";
-    case PacketKind::State: return "state";
+    case PacketKind::Hello:
+      return "hello";
+    case PacketKind::Command:
+      return "command";
+    case PacketKind::Heartbeat:
+      return "heartbeat";
+    case PacketKind::State:
+      return "state";
   }
   return "unknown";
 }
 
 const char* to_string(PacketError error) {
   switch (error) {
-    case PacketError::None: return "ok";
-    case PacketError::TooShort: return "too_short";
-    case PacketError::BadMagic: return "bad_magic";
-    case PacketError::BadVersion: return "bad_version";
-    case PacketError::UnknownKind: return "unknown_kind";
-    case PacketError::TooManyJoints: return "too_many_joints";
-    case PacketError::LengthMismatch: return "length_mismatch";
-    case PacketError::BadChecksum: return "bad_checksum";
-    case PacketError::NonFinite: return "non_finite";
+    case PacketError::None:
+      return "ok";
+    case PacketError::TooShort:
+      return "too_short";
+    case PacketError::BadMagic:
+      return "bad_magic";
+    case PacketError::BadVersion:
+      return "bad_version";
+    case PacketError::UnknownKind:
+      return "unknown_kind";
+    case PacketError::TooManyJoints:
+      return "too_many_joints";
+    case PacketError::LengthMismatch:
+      return "length_mismatch";
+    case PacketError::BadChecksum:
+      return "bad_checksum";
+    case PacketError::NonFinite:
+      return "non_finite";
   }
   return "unknown";
 }
@@ -177,9 +193,8 @@ std::vector<std::uint8_t> encode(const Packet& packet) {
 DecodeResult decode(std::span<const std::uint8_t> bytes) {
   const std::size_t minimum = kHeaderSize + kChecksumSize;
   if (bytes.size() < minimum) {
-    return refuse(PacketError::TooShort, "a packet of " + std::to_string(bytes.size()) +
-                                             " bytes is shorter than the " + std::to_string(minimum) +
-                                             "-byte header and checksum");
+    return refuse(PacketError::TooShort, "a packet of " + std::to_string(bytes.size()) + " bytes is shorter than the " +
+                                             std::to_string(minimum) + "-byte header and checksum");
   }
   if (!std::equal(kMagic.begin(), kMagic.end(), bytes.begin())) {
     return refuse(PacketError::BadMagic, "the packet does not start with the magic \"SSMC\"");
@@ -208,9 +223,8 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
   const std::size_t expected = packet_size(kind, joints);
   if (bytes.size() != expected) {
     return refuse(PacketError::LengthMismatch, "a " + std::string(to_string(kind)) + " packet for " +
-                                                   std::to_string(joints) + " joints has " +
-                                                   std::to_string(expected) + " bytes, this one has " +
-                                                   std::to_string(bytes.size()));
+                                                   std::to_string(joints) + " joints has " + std::to_string(expected) +
+                                                   " bytes, this one has " + std::to_string(bytes.size()));
   }
   const std::size_t body = expected - kChecksumSize;
   Reader crc_reader(bytes.subspan(body));

@@ -72,7 +72,8 @@ void PerceptParams::check_all_used() const {
   for (const auto& [key, value] : values_.items()) {
     if (used_.count(key)) continue;
     std::string message = "unknown parameter '" + key + "'";
-    if (auto near = nearest_name(key, known)) message += "; did you mean '" + *near + "'?";
+    if (auto near = nearest_name(key, known))
+      message += "; did you mean '" + *near + "'?";
     else if (!known.empty()) {
       message += "; this kind takes ";
       for (std::size_t i = 0; i < known.size(); ++i) message += (i ? ", " : "") + known[i];

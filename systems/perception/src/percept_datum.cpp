@@ -6,11 +6,16 @@ namespace selfsim::perception_system {
 
 const char* to_string(Modality modality) noexcept {
   switch (modality) {
-    case Modality::Visual: return "visual";
-    case Modality::Mocap: return "mocap";
-    case Modality::Face: return "face";
-    case Modality::Auditory: return "auditory";
-    case Modality::Other: return "other";
+    case Modality::Visual:
+      return "visual";
+    case Modality::Mocap:
+      return "mocap";
+    case Modality::Face:
+      return "face";
+    case Modality::Auditory:
+      return "auditory";
+    case Modality::Other:
+      return "other";
   }
   return "other";
 }

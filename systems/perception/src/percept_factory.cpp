@@ -2,8 +2,8 @@
 
 #include <limits>
 
-#include "selfsim/perception_system/percepts.hpp"
 #include "selfsim/perception_system/percept_kind.hpp"
+#include "selfsim/perception_system/percepts.hpp"
 #include "selfsim/registry/registry.hpp"
 #include "selfsim/util/nearest.hpp"
 
@@ -42,7 +42,8 @@ std::unique_ptr<Percept> PerceptFactory::build(const std::string& kind, const st
     const std::string role = "percept.";
     if (kind.starts_with(role) && has(kind.substr(role.size()))) {
       message += "; a tree names a kind without its role: write 'kind: " + kind.substr(role.size()) + "'";
-    } else if (auto near = nearest_name(kind, kinds())) message += "; did you mean '" + *near + "'?";
+    } else if (auto near = nearest_name(kind, kinds()))
+      message += "; did you mean '" + *near + "'?";
     else {
       message += "; kinds are ";
       bool first = true;
@@ -126,7 +127,8 @@ PerceptFactory PerceptFactory::with_standard_kinds() {
   f.add("hand", "a datum labelled hand {agent: human|robot}; extracts class, agent, position",
         [](const std::string& name, const PerceptParams& p) {
           const std::string agent = p.text("agent", "human");
-          if (agent != "human" && agent != "robot") p.fail("agent", "'agent' must be human or robot, not '" + agent + "'");
+          if (agent != "human" && agent != "robot")
+            p.fail("agent", "'agent' must be human or robot, not '" + agent + "'");
           return std::make_unique<HandPercept>(name, agent);
         });
   return f;
@@ -156,7 +158,8 @@ class PluginPercept final : public Percept {
 };
 
 std::string kind_origin(const RegisteredExtension& kind) {
-  return "percept kind '" + kind.info.short_name() + "' (" + kind.info.name + " from plugin '" + kind.plugin.name + "')";
+  return "percept kind '" + kind.info.short_name() + "' (" + kind.info.name + " from plugin '" + kind.plugin.name +
+         "')";
 }
 
 }  // namespace
@@ -180,8 +183,8 @@ PerceptFactory PerceptFactory::with_registered_kinds(const Registry& registry) {
                                                            "': its builder threw a non-standard exception");
             }
             if (!made) {
-              throw InputError(params.node_location(),
-                               kind_origin(*registered) + " could not build '" + name + "': its builder returned nothing");
+              throw InputError(params.node_location(), kind_origin(*registered) + " could not build '" + name +
+                                                           "': its builder returned nothing");
             }
             return std::make_unique<PluginPercept>(registered, std::move(made));
           });

@@ -215,7 +215,8 @@ PerceptTree parse_percept_tree(const std::string& text, const std::string& file,
   }
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    if (key != "percepts") throw InputError(at(file, kv.first.Mark()), "unknown key '" + key + "'; expected 'percepts'");
+    if (key != "percepts")
+      throw InputError(at(file, kv.first.Mark()), "unknown key '" + key + "'; expected 'percepts'");
   }
   const YAML::Node list = root["percepts"];
   if (!list.IsSequence()) throw InputError(at(file, list.Mark()), "'percepts' must be a list of percepts");

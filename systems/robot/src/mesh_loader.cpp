@@ -1,9 +1,9 @@
 #include "selfsim/robot/mesh_loader.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <cctype>
 #include <cerrno>
@@ -89,9 +89,8 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d&
                                                           aiComponent_TEXTURES | aiComponent_LIGHTS |
                                                           aiComponent_CAMERAS | aiComponent_MATERIALS);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_RemoveComponent | aiProcess_Triangulate |
-                                           aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_RemoveComponent | aiProcess_Triangulate |
+                                                              aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     const char* message = importer.GetErrorString();
     throw MeshLoadError(where, std::string("assimp cannot read the mesh: ") +
@@ -101,7 +100,8 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d&
   // assimp's scene is Y-up for COLLADA (it has applied the file's up axis); selfsim is Z-up.
   Eigen::Matrix4d to_selfsim = Eigen::Matrix4d::Identity();
   if (is_collada(*scene, file)) {
-    to_selfsim.topLeftCorner<3, 3>() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    to_selfsim.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   }
   TriangleMesh mesh;
   collect(*scene, *scene->mRootNode, to_selfsim, mesh);

@@ -8,7 +8,8 @@ namespace selfsim::robot {
 
 std::shared_ptr<const RobotModel> RobotModelCache::load(const RobotModelRef& ref, const std::string& component) {
   if (ref.model_path.empty()) {
-    throw Error("component '" + component + "' needs the robot model, but the config has no robot: block "
+    throw Error("component '" + component +
+                "' needs the robot model, but the config has no robot: block "
                 "(add robot: {model: robots/leo/leo.urdf})");
   }
   std::lock_guard lock(mutex_);

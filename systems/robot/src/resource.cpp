@@ -11,7 +11,8 @@ std::string percent_decode(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '%' && i + 2 < text.size() && std::isxdigit(static_cast<unsigned char>(text[i + 1])) && std::isxdigit(static_cast<unsigned char>(text[i + 2]))) {
+    if (text[i] == '%' && i + 2 < text.size() && std::isxdigit(static_cast<unsigned char>(text[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(text[i + 2]))) {
       out.push_back(static_cast<char>(std::stoi(std::string(text.substr(i + 1, 2)), nullptr, 16)));
       i += 2;
     } else {
@@ -44,8 +45,8 @@ std::filesystem::path resolve_resource(std::string_view uri, const std::filesyst
     const auto it = packages.find(name);
     if (it == packages.end()) {
       throw Error("'" + std::string(uri) + "' is in package '" + std::string(name) +
-                  "', whose folder is not known (give it as a package path " + std::string(name) +
-                  "=DIR; " + known_packages(packages) + ")");
+                  "', whose folder is not known (give it as a package path " + std::string(name) + "=DIR; " +
+                  known_packages(packages) + ")");
     }
     return (it->second / percent_decode(inside)).lexically_normal();
   }

@@ -112,8 +112,8 @@ std::string robot_info_text(const RobotModel& model) {
   for (const Link& l : model.links()) link_width = std::max(link_width, l.name.size());
 
   out << "\njoints (dof: index in the joint vector; rad, m, rad/s, m/s):\n";
-  out << "  " << pad("dof", 4) << pad("name", name_width + 2) << pad("type", 12) << pad("lower", 9)
-      << pad("upper", 9) << pad("velocity", 10) << pad("effort", 8) << "parent -> child\n";
+  out << "  " << pad("dof", 4) << pad("name", name_width + 2) << pad("type", 12) << pad("lower", 9) << pad("upper", 9)
+      << pad("velocity", 10) << pad("effort", 8) << "parent -> child\n";
   for (const Joint& j : model.joints()) {
     std::string index = j.dof ? std::to_string(*j.dof) : "-";
     std::string type = to_string(j.type);
@@ -180,8 +180,8 @@ nlohmann::json robot_info_json(const RobotModel& model) {
     for (const auto& g : l.collisions) collision.push_back(geometry_json(g));
     for (const auto& g : l.visuals) visual.push_back(geometry_json(g));
     links.push_back({{"name", l.name},
-                     {"parent_joint", l.parent_joint ? nlohmann::json(model.joints()[*l.parent_joint].name)
-                                                     : nlohmann::json(nullptr)},
+                     {"parent_joint",
+                      l.parent_joint ? nlohmann::json(model.joints()[*l.parent_joint].name) : nlohmann::json(nullptr)},
                      {"collision", std::move(collision)},
                      {"visual", std::move(visual)}});
   }

@@ -26,10 +26,14 @@ std::string unknown(const char* what, std::string_view name, const std::vector<s
 
 const char* to_string(JointType type) {
   switch (type) {
-    case JointType::Fixed: return "fixed";
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
   }
   return "?";
 }
@@ -192,8 +196,7 @@ double RobotModel::joint_position(const Eigen::Ref<const Eigen::VectorXd>& q, st
 }
 
 void RobotModel::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                    std::vector<Eigen::Isometry3d>& link_poses,
-                                    const Eigen::Isometry3d& base) const {
+                                    std::vector<Eigen::Isometry3d>& link_poses, const Eigen::Isometry3d& base) const {
   if (q.size() != static_cast<Eigen::Index>(dof_joints_.size())) {
     throw Error("joint vector has " + std::to_string(q.size()) + " entries; robot '" + name_ + "' has " +
                 std::to_string(dof()) + " degrees of freedom");

@@ -155,8 +155,8 @@ class UrdfBuilder {
     const TiXmlElement* robot = doc.FirstChildElement("robot");
     if (robot == nullptr) {
       const TiXmlElement* root = doc.RootElement();
-      fail(root ? root->Row() : 0, std::string("not a URDF: the top element is <") + (root ? root->Value() : "") +
-                                       ">, not <robot>");
+      fail(root ? root->Row() : 0,
+           std::string("not a URDF: the top element is <") + (root ? root->Value() : "") + ">, not <robot>");
     }
     for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
       const char* name = e->Attribute("name");
@@ -232,8 +232,8 @@ class UrdfBuilder {
     try {
       return cache_->get(path, scale);
     } catch (const MeshLoadError& e) {
-      fail(line, "link '" + link + "': cannot load " + role + " mesh '" + uri + "' (" + path.string() +
-                     "): " + e.message());
+      fail(line,
+           "link '" + link + "': cannot load " + role + " mesh '" + uri + "' (" + path.string() + "): " + e.message());
     }
   }
 
@@ -317,11 +317,20 @@ class UrdfBuilder {
       joint.name = name;
       joint.where = SourceLocation{source_, line, 0};
       switch (source.type) {
-        case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
-        case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-        case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-        case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-        default: fail(line, "joint '" + name + "' has a type selfsim does not support");
+        case urdf::Joint::FIXED:
+          joint.type = JointType::Fixed;
+          break;
+        case urdf::Joint::REVOLUTE:
+          joint.type = JointType::Revolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          joint.type = JointType::Continuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          joint.type = JointType::Prismatic;
+          break;
+        default:
+          fail(line, "joint '" + name + "' has a type selfsim does not support");
       }
       const auto parent = model.link_by_name_.find(source.parent_link_name);
       const auto child = model.link_by_name_.find(source.child_link_name);
@@ -353,7 +362,8 @@ class UrdfBuilder {
         joint.limits.effort = l.effort;
       }
       if (source.mimic) {
-        if (!joint.is_moving()) fail(line, "joint '" + name + "' is fixed but mimics '" + source.mimic->joint_name + "'");
+        if (!joint.is_moving())
+          fail(line, "joint '" + name + "' is fixed but mimics '" + source.mimic->joint_name + "'");
         mimic_leaders_.emplace_back(model.joints_.size(), source.mimic->joint_name);
         joint.mimic = Mimic{0, source.mimic->multiplier, source.mimic->offset};
       }

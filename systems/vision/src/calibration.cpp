@@ -1,10 +1,10 @@
 // Reading, writing and using a camera calibration (see calibration.hpp).
 #include "selfsim/vision/calibration.hpp"
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 #include <cmath>
 #include <filesystem>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 
 #include "selfsim/util/error.hpp"
 
@@ -25,9 +25,12 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const std::string& path, const st
   try {
     node >> m;
   } catch (const cv::Exception&) {
-    throw bad(path, "calibration entry '" + key + "' is not an OpenCV matrix (!!opencv-matrix with rows, cols, dt, data)");
+    throw bad(path,
+              "calibration entry '" + key + "' is not an OpenCV matrix (!!opencv-matrix with rows, cols, dt, data)");
   }
-  if (m.empty()) throw bad(path, "calibration entry '" + key + "' is not an OpenCV matrix (!!opencv-matrix with rows, cols, dt, data)");
+  if (m.empty())
+    throw bad(path,
+              "calibration entry '" + key + "' is not an OpenCV matrix (!!opencv-matrix with rows, cols, dt, data)");
   m.convertTo(m, CV_64F);
   if (!all_finite(m)) throw bad(path, "calibration entry '" + key + "' has a value that is not a finite number");
   return m;
@@ -38,7 +41,8 @@ int read_size(const cv::FileStorage& fs, const std::string& path, const std::str
   if (node.empty()) throw bad(path, "calibration has no '" + key + "'");
   if (!node.isInt()) throw bad(path, "calibration entry '" + key + "' must be a whole number of pixels");
   const int value = static_cast<int>(node);
-  if (value <= 0 || value > 100000) throw bad(path, "calibration entry '" + key + "' must be between 1 and 100000 pixels");
+  if (value <= 0 || value > 100000)
+    throw bad(path, "calibration entry '" + key + "' must be between 1 and 100000 pixels");
   return value;
 }
 
@@ -111,7 +115,8 @@ Calibration load_calibration(const std::string& path) {
     } else if (!fs["rvec"].empty() || !fs["tvec"].empty()) {
       const cv::Mat rvec = read_matrix(fs, path, "rvec");
       const cv::Mat tvec = read_matrix(fs, path, "tvec");
-      if (rvec.total() != 3 || tvec.total() != 3) throw bad(path, "calibration entries 'rvec' and 'tvec' must have 3 numbers each");
+      if (rvec.total() != 3 || tvec.total() != 3)
+        throw bad(path, "calibration entries 'rvec' and 'tvec' must have 3 numbers each");
       cv::Mat r;
       cv::Rodrigues(rvec.reshape(1, 3), r);
       Eigen::Matrix3d re;

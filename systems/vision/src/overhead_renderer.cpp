@@ -13,14 +13,14 @@ namespace selfsim::vision {
 namespace {
 
 const cv::Scalar kBackground(45, 45, 45);
-const cv::Scalar kTable(112, 122, 112);      // grey-green: low saturation, no segmentation colour
-const cv::Scalar kHousing(70, 70, 70);       // the button's body around the cap
-const cv::Scalar kSkin(140, 175, 225);       // hue ~25 degrees, saturation ~0.38
-const cv::Scalar kSleeve(75, 62, 62);        // a dark grey-blue sleeve: low saturation
-const cv::Scalar kRobot(150, 130, 118);      // a lighter grey-blue: hue ~218 degrees, saturation ~0.21
+const cv::Scalar kTable(112, 122, 112);  // grey-green: low saturation, no segmentation colour
+const cv::Scalar kHousing(70, 70, 70);   // the button's body around the cap
+const cv::Scalar kSkin(140, 175, 225);   // hue ~25 degrees, saturation ~0.38
+const cv::Scalar kSleeve(75, 62, 62);    // a dark grey-blue sleeve: low saturation
+const cv::Scalar kRobot(150, 130, 118);  // a lighter grey-blue: hue ~218 degrees, saturation ~0.21
 constexpr int kCirclePoints = 48;
-constexpr int kRimPoints = 24;                // per rim of a cylinder, and around a sphere's outline
-constexpr double kSubPixel = 16.0;            // 4 fractional bits, as cv::fillPoly's shift 4
+constexpr int kRimPoints = 24;      // per rim of a cylinder, and around a sphere's outline
+constexpr double kSubPixel = 16.0;  // 4 fractional bits, as cv::fillPoly's shift 4
 
 }  // namespace
 
@@ -28,10 +28,14 @@ cv::Scalar button_colour(const std::string& colour_name, bool lit) {
   // Lit caps are bright and saturated; unlit ones keep the hue at under half the brightness.
   const double v = lit ? 1.0 : 0.45;
   cv::Scalar base(200, 200, 200);
-  if (colour_name == "red") base = cv::Scalar(20, 20, 255);
-  else if (colour_name == "green") base = cv::Scalar(30, 230, 30);
-  else if (colour_name == "blue") base = cv::Scalar(255, 90, 20);
-  else if (colour_name == "yellow") base = cv::Scalar(20, 230, 240);
+  if (colour_name == "red")
+    base = cv::Scalar(20, 20, 255);
+  else if (colour_name == "green")
+    base = cv::Scalar(30, 230, 30);
+  else if (colour_name == "blue")
+    base = cv::Scalar(255, 90, 20);
+  else if (colour_name == "yellow")
+    base = cv::Scalar(20, 230, 240);
   return base * v;
 }
 

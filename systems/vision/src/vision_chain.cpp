@@ -5,8 +5,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <vector>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace selfsim::vision {
 
@@ -104,7 +104,8 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
   std::vector<int> largest(options_.colours.size(), -1);
   for (const auto& c : candidates) {
     if (options_.colours[c.colour].object_class != "hand") continue;
-    if (largest[c.colour] < 0 || c.area > stats_.at<int>(largest[c.colour], cv::CC_STAT_AREA)) largest[c.colour] = c.label;
+    if (largest[c.colour] < 0 || c.area > stats_.at<int>(largest[c.colour], cv::CC_STAT_AREA))
+      largest[c.colour] = c.label;
   }
 
   for (const auto& cand : candidates) {
@@ -152,8 +153,8 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
       datum.values["u"] = centroid.x;
       datum.values["v"] = centroid.y;
       result.percepts.push_back(std::move(datum));
-      result.detections.detections.push_back(ps::ImageDetection{colour.object_class, colour.name, centroid.x, centroid.y,
-                                                                box.x, box.y, box.width, box.height,
+      result.detections.detections.push_back(ps::ImageDetection{colour.object_class, colour.name, centroid.x,
+                                                                centroid.y, box.x, box.y, box.width, box.height,
                                                                 static_cast<double>(area), !is_hand && lit});
     }
   }

@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 
 #include <functional>
 
@@ -14,8 +14,8 @@
 namespace selfsim::actions_test {
 namespace {
 
-using ::testing::ElementsAre;
 using ::testing::AllOf;
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 const std::string kButtonsYaml = std::string(SELFSIM_SOURCE_DIR) + "/actions/yaml/examples/buttons.yaml";
@@ -81,15 +81,18 @@ TEST(YamlLibrary, JoinsTheMotionRegistryWithItsContextGenerators) {
   EXPECT_THAT(pushers, ElementsAre("push_button", "unlock_button"));
   table(*h.world);
   h.world->set_agent(sa::Agent::Human, sa::AgentState{{0.8, 0, 0}, {0.3, 0.11, 0.03}, std::nullopt, 0.8});
-  EXPECT_EQ(h.repertoire().segment("unlock_button")->context_generator()->generate(*h.world, sa::Agent::Human)
-                ->parameters.at(0).second,
+  EXPECT_EQ(h.repertoire()
+                .segment("unlock_button")
+                ->context_generator()
+                ->generate(*h.world, sa::Agent::Human)
+                ->parameters.at(0)
+                .second,
             Value{ObjectRef{"red_lock"}});
 }
 
 TEST(YamlLibrary, AnInlineLibraryWithPreconditionBindingsAndPredicates) {
   LibraryHarness h;
-  h.add("actions_yaml", "actions.yaml",
-        {{"library", ParamValue{nlohmann::json::parse(R"({
+  h.add("actions_yaml", "actions.yaml", {{"library", ParamValue{nlohmann::json::parse(R"({
           "library": "doors_inline",
           "conditions": {
             "door_open": {"parameters": ["target"], "met": {"object": "target", "property": "open"}},
@@ -131,7 +134,6 @@ TEST(YamlLibrary, MistakesAreRefusedWithTheirPath) {
               HasSubstr("library.segments.s.preconditions[0].with.k.value"));
 }
 
-
 TEST(YamlLibrary, MistakesInAFileNameItsLineAndColumn) {
   const auto dir = std::filesystem::temp_directory_path() / ("selfsim_actions_yaml_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -150,8 +152,9 @@ TEST(YamlLibrary, MistakesInAFileNameItsLineAndColumn) {
   EXPECT_THAT(error_of("conditions:\n  lit:\n    parameters: [target]\n    met: {object: target, property: lit}\n"
                        "segments:\n  push:\n    goal: lit\n    motoin: push\n"),
               HasSubstr(file + ":8:13: unknown key 'motoin'"));
-  EXPECT_THAT(error_of("conditions:\n  lit:\n    met:\n      any:\n        - {object: target}\n        - {property: lit}\n"),
-              AllOf(HasSubstr(file + ":6:11: a predicate needs 'object'"), HasSubstr("(at conditions.lit.met.any[1])")));
+  EXPECT_THAT(
+      error_of("conditions:\n  lit:\n    met:\n      any:\n        - {object: target}\n        - {property: lit}\n"),
+      AllOf(HasSubstr(file + ":6:11: a predicate needs 'object'"), HasSubstr("(at conditions.lit.met.any[1])")));
   EXPECT_THAT(error_of("conditions: {lit: [\n"), HasSubstr(file + ":2:1: malformed YAML"));
   std::filesystem::remove_all(dir);
 }

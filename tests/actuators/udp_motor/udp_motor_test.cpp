@@ -83,7 +83,8 @@ std::unique_ptr<motor_system::MotorServer> make_server(AppliedLog* log, std::uin
   if (log) {
     o.on_applied = [log](std::uint64_t sequence, const std::vector<double>& q) {
       std::lock_guard lock(log->mutex);
-      log->entries.emplace_back(sequence, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())));
+      log->entries.emplace_back(sequence,
+                                Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())));
     };
   }
   auto server = std::make_unique<motor_system::MotorServer>(std::move(o));
@@ -118,9 +119,12 @@ struct Rig {
     args.params.set("port", static_cast<std::int64_t>(port));
     args.params.set("connect_timeout_s", 2.0);
     for (const auto& [key, value] : extra.items()) {
-      if (value.is_number_integer()) args.params.set(key, value.get<std::int64_t>());
-      else if (value.is_number()) args.params.set(key, value.get<double>());
-      else args.params.set(key, value.get<std::string>());
+      if (value.is_number_integer())
+        args.params.set(key, value.get<std::int64_t>());
+      else if (value.is_number())
+        args.params.set(key, value.get<double>());
+      else
+        args.params.set(key, value.get<std::string>());
     }
     component = registry.create(args);
     commands = bus.produce<guard::GuardedCommand>("motor_system", "motor.commands");
@@ -189,7 +193,8 @@ TEST(UdpMotor, GuardedCommandsArriveUpsampledOnTheCheckedSegments) {
   for (const auto& [sequence, q] : entries) {
     EXPECT_GT(sequence, last_sequence);
     last_sequence = sequence;
-    while (segment < sent.size() && distance_to_segment(q, sent[segment].previous(), sent[segment].positions()) > 1e-12) {
+    while (segment < sent.size() &&
+           distance_to_segment(q, sent[segment].previous(), sent[segment].positions()) > 1e-12) {
       ++segment;
     }
     ASSERT_LT(segment, sent.size()) << "applied point " << sequence << " is on no checked segment";
@@ -216,8 +221,7 @@ TEST(UdpMotor, NoServerIsAClearError) {
     FAIL() << "started without a server";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("actuator.udp_motor 'motors': no reply from a motor server at 127.0.0.1:" +
-                                    std::to_string(port) +
-                                    " within 0.2 s (is `selfsim motor-server` running?)"));
+                                    std::to_string(port) + " within 0.2 s (is `selfsim motor-server` running?)"));
   }
   EXPECT_FALSE(rig.state.has_value());
 }

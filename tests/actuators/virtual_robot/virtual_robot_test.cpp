@@ -23,7 +23,8 @@ components:
   - {name: room, type: world.virtual, params: {file: worlds/buttons.yaml}}
   - {name: motor, type: motor.pose_graph, params: {graph: robots/leo/posegraph.yaml, play: [nod]}}
   - {name: guard, type: guard.collision, params: {world: room}}
-  - {name: robot, type: actuator.virtual_robot, params: )" + robot_params + "}\n";
+  - {name: robot, type: actuator.virtual_robot, params: )" +
+         robot_params + "}\n";
 }
 
 }  // namespace

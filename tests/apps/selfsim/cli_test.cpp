@@ -76,7 +76,8 @@ TEST(Cli, ValidateAcceptsTheDemoAndRefusesABadConfig) {
   EXPECT_THAT(good.output, HasSubstr(": ok (1 plugins, 3 components, 2 channels)"));
 
   auto dir = temp_dir("validate");
-  std::ofstream(dir / "bad.yaml") << "plugins: {load: [example]}\ncomponents:\n  - {type: sensor.example_sine, params: {hz: -3}}\n";
+  std::ofstream(dir / "bad.yaml")
+      << "plugins: {load: [example]}\ncomponents:\n  - {type: sensor.example_sine, params: {hz: -3}}\n";
   Result bad = run("validate " + (dir / "bad.yaml").string());
   EXPECT_EQ(bad.status, 1);
   EXPECT_THAT(bad.output, HasSubstr("bad.yaml:3:46: parameter 'hz' of component 'sensor.example_sine'"));
@@ -88,8 +89,8 @@ TEST(Cli, RunWritesTheEventLogAndStats) {
   const auto events = dir / "events.jsonl";
   Result r = run("run " + demo() + " --duration 2 --stats --events " + events.string());
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("threshold_crossed"));       // the transcript
-  EXPECT_THAT(r.output, HasSubstr("sensor.example_sine"));     // the stats table
+  EXPECT_THAT(r.output, HasSubstr("threshold_crossed"));    // the transcript
+  EXPECT_THAT(r.output, HasSubstr("sensor.example_sine"));  // the stats table
   EXPECT_THAT(r.output, HasSubstr("ticks 200 at 100.0 Hz (sim clock)"));
   std::ifstream in(events);
   std::string first;
@@ -99,10 +100,11 @@ TEST(Cli, RunWritesTheEventLogAndStats) {
 
 TEST(Cli, MotorPathFaultIsReportedAndTheRunFinishes) {
   auto dir = temp_dir("fault");
-  std::ofstream(dir / "fault.yaml") << "plugins: {load: [example]}\nscheduler: {duration_s: 1}\ncomponents:\n"
-                                       "  - {name: sine, type: sensor.example_sine}\n"
-                                       "  - {name: thr, type: percept.example_threshold}\n"
-                                       "  - {name: display, type: actuator.example_counter_display, params: {fail_at_s: 0.5}}\n";
+  std::ofstream(dir / "fault.yaml")
+      << "plugins: {load: [example]}\nscheduler: {duration_s: 1}\ncomponents:\n"
+         "  - {name: sine, type: sensor.example_sine}\n"
+         "  - {name: thr, type: percept.example_threshold}\n"
+         "  - {name: display, type: actuator.example_counter_display, params: {fail_at_s: 0.5}}\n";
   Result r = run("run " + (dir / "fault.yaml").string());
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("component_failed component=display"));

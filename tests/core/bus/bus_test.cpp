@@ -20,8 +20,8 @@ TEST(Bus, LatestValueAndEventsOfThisTick) {
   EXPECT_THAT(std::vector<double>(in.events().begin(), in.events().end()), ::testing::ElementsAre(10.0, 11.0));
   EXPECT_EQ(in.version(), 1u);
   bus.begin_tick(1);
-  EXPECT_TRUE(in.events().empty());          // events last one tick
-  EXPECT_DOUBLE_EQ(*in.latest(), 1.5);       // the latest value stays
+  EXPECT_TRUE(in.events().empty());     // events last one tick
+  EXPECT_DOUBLE_EQ(*in.latest(), 1.5);  // the latest value stays
   EXPECT_EQ(in.updated_tick(), 0u);
 }
 
@@ -49,6 +49,7 @@ TEST(Bus, WiringErrorsNameConsumerAndSuggestProducedChannel) {
   (void)bus.consume<double>("viewer", "camera", /*optional=*/true);
   auto errors = bus.wiring_errors();
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0], "component 'mapper' consumes channel 'joint_stat', but no component produces it "
-                       "(did you mean 'joint_state'?)");
+  EXPECT_EQ(errors[0],
+            "component 'mapper' consumes channel 'joint_stat', but no component produces it "
+            "(did you mean 'joint_state'?)");
 }

@@ -98,14 +98,17 @@ TEST(Config, NotYamlIsRefusedWithLocation) {
 TEST(Config, ScalarOrBinaryFileIsNotAConfig) {
   auto text = write_config("scalar.yaml", "just some words\n");
   EXPECT_THAT(validate(text), HasSubstr("is not a selfsim config"));
-  auto binary = write_config("binary.yaml", std::string("\x7f" "ELF\0\0\x01", 7));
+  auto binary = write_config("binary.yaml", std::string("\x7f"
+                                                        "ELF\0\0\x01",
+                                                        7));
   EXPECT_THAT(validate(binary), HasSubstr("is not a selfsim config: it is a binary file"));
   EXPECT_THAT(validate("/nonexistent/run.yaml"), HasSubstr("/nonexistent/run.yaml: config file does not exist"));
 }
 
 TEST(Config, UnknownTopLevelKeySuggestsNearest) {
   auto path = write_config("typo.yaml", "sheduler: {rate_hz: 10}\n");
-  EXPECT_THAT(validate(path), HasSubstr(path + ":1:1: unknown key 'sheduler' in the config (did you mean 'scheduler'?)"));
+  EXPECT_THAT(validate(path),
+              HasSubstr(path + ":1:1: unknown key 'sheduler' in the config (did you mean 'scheduler'?)"));
 }
 
 TEST(Config, BadSchedulerValuesAreNamed) {
@@ -122,7 +125,7 @@ TEST(Validate, UnknownComponentTypeSuggestsNearest) {
   text.replace(text.find("sensor.example_sine"), 19, "sensor.example_sin");
   auto path = write_config("unknown_type.yaml", text);
   EXPECT_THAT(validate(path), HasSubstr(path + ":7:11: component 'sine' has unknown type 'sensor.example_sin' "
-                                        "(did you mean 'sensor.example_sine'?)"));
+                                               "(did you mean 'sensor.example_sine'?)"));
 }
 
 TEST(Validate, UnknownParameterKeyIsNamedWithLocation) {
@@ -138,7 +141,7 @@ TEST(Validate, WrongParameterTypeIsNamedWithLocation) {
   text.replace(text.find("{hz: 2.0}"), 9, "{hz: fast}");
   auto path = write_config("wrong_type.yaml", text);
   EXPECT_THAT(validate(path), HasSubstr(path + ":8:18: parameter 'hz' of component 'sine' (sensor.example_sine) "
-                                        "must be a number, not the string 'fast'"));
+                                               "must be a number, not the string 'fast'"));
 }
 
 TEST(Validate, OutOfRangeValueIsNamedWithItsRange) {
@@ -146,7 +149,7 @@ TEST(Validate, OutOfRangeValueIsNamedWithItsRange) {
   text.replace(text.find("{hz: 2.0}"), 9, "{hz: 5000}");
   auto path = write_config("range.yaml", text);
   EXPECT_THAT(validate(path), HasSubstr(path + ":8:18: parameter 'hz' of component 'sine' (sensor.example_sine) "
-                                        "is 5000, outside its range [0, 1000]"));
+                                               "is 5000, outside its range [0, 1000]"));
 }
 
 TEST(Validate, ConsumedChannelWithoutProducerIsRefused) {
@@ -186,10 +189,12 @@ TEST(Validate, ReportsEveryProblemAtOnce) {
 }
 
 TEST(Params, DefaultsFilledAndPathsResolved) {
-  TypeInfo type{"sensor.t", "", std::nullopt,
+  TypeInfo type{"sensor.t",
+                "",
+                std::nullopt,
                 {ParamSpec::Double("a", 1.5, ""), ParamSpec::Path("file", "data/x.csv", ""),
-                 ParamSpec::Vec3("p", Eigen::Vector3d(1, 2, 3), ""), ParamSpec::String("mode", "fast", "").one_of({"fast", "slow"}),
-                 ParamSpec::Int("n", 0, "").required()},
+                 ParamSpec::Vec3("p", Eigen::Vector3d(1, 2, 3), ""),
+                 ParamSpec::String("mode", "fast", "").one_of({"fast", "slow"}), ParamSpec::Int("n", 0, "").required()},
                 nullptr};
   ComponentConfig c = parse_component("{type: sensor.t, params: {n: 4, p: [0, 0.5, 1], mode: slow}}", "inline");
   Params params;

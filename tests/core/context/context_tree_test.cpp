@@ -10,11 +10,11 @@
 namespace selfsim {
 namespace {
 
+using test_support::thrown_message;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using test_support::thrown_message;
 
 TEST(ContextTree, EachValueTypeRoundTrips) {
   ContextTree tree;
@@ -62,7 +62,7 @@ TEST(ContextTree, LookupsFallBackThroughTheChain) {
   action->set("target", ObjectRef{"button_1"});
   ContextScope segment = action->begin_context("push_button");
 
-  EXPECT_EQ(segment->get<double>("speed"), 0.5);                       // from the grandparent
+  EXPECT_EQ(segment->get<double>("speed"), 0.5);                        // from the grandparent
   EXPECT_EQ(segment->get<ObjectRef>("target"), ObjectRef{"button_1"});  // from the parent
   EXPECT_TRUE(segment->contains("speed"));
   EXPECT_FALSE(segment->contains_local("speed"));
@@ -115,7 +115,7 @@ TEST(ContextTree, EraseIsLocalOnly) {
 
   EXPECT_TRUE(child->erase("speed"));
   EXPECT_EQ(child->get<double>("speed"), 0.5);  // falls back again
-  EXPECT_FALSE(child->erase("speed"));           // the parent's value is not the child's to erase
+  EXPECT_FALSE(child->erase("speed"));          // the parent's value is not the child's to erase
   EXPECT_EQ(robot->get<double>("speed"), 0.5);
   EXPECT_TRUE(robot->erase("speed"));
   EXPECT_FALSE(child->contains("speed"));

@@ -12,11 +12,11 @@
 namespace selfsim {
 namespace {
 
+using test_support::thrown_message;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-using test_support::thrown_message;
 
 TEST(ContextRemap, CopyRemapSetsTheChildKeyFromTheParent) {
   ContextTree tree;
@@ -47,8 +47,9 @@ TEST(ContextRemap, FailedCopyRemapOpensNothing) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
   robot->set("target", ObjectRef{"button_1"});
-  const std::string message =
-      thrown_message<ContextError>([&] { (void)robot->begin_context("unlock", {{"target", "lock_of_target"}}); });
+  const std::string message = thrown_message<ContextError>([&] {
+    (void)robot->begin_context("unlock", {{"target", "lock_of_target"}});
+  });
   EXPECT_THAT(message, AllOf(HasSubstr("cannot open 'robot/unlock'"), HasSubstr("maps 'target' to 'lock_of_target'"),
                              HasSubstr("not set in 'robot'")));
   EXPECT_THAT(robot->child_names(), IsEmpty());
@@ -134,8 +135,8 @@ TEST(ContextRemap, WrongTypeThroughAnAliasSaysSo) {
   robot->set("lock_of_target", "lock_1");
   ContextScope child = robot->begin_context("unlock", {Remap::alias("target", "lock_of_target")});
   const std::string message = thrown_message<ContextError>([&] { (void)child->get<ObjectRef>("target"); });
-  EXPECT_THAT(message, AllOf(HasSubstr("key 'target' has type string, expected object"),
-                             HasSubstr("set in 'robot'"), HasSubstr("via 'target' -> 'lock_of_target'")));
+  EXPECT_THAT(message, AllOf(HasSubstr("key 'target' has type string, expected object"), HasSubstr("set in 'robot'"),
+                             HasSubstr("via 'target' -> 'lock_of_target'")));
 }
 
 TEST(ContextRemap, AliasOnARootIsRefused) {
@@ -149,8 +150,8 @@ TEST(ContextRemap, DumpShowsAliases) {
   ContextTree tree;
   ContextScope robot = tree.begin_root("robot");
   robot->set("lock_of_target", ObjectRef{"lock_1"});
-  ContextScope child = robot->begin_context("unlock", {Remap::alias("target", "lock_of_target"),
-                                                       Remap::alias("missing", "nowhere")});
+  ContextScope child =
+      robot->begin_context("unlock", {Remap::alias("target", "lock_of_target"), Remap::alias("missing", "nowhere")});
   EXPECT_THAT(child->dump(), AllOf(HasSubstr("    target -> lock_of_target (alias) = @lock_1 (object)\n"),
                                    HasSubstr("    missing -> nowhere (alias) = <missing>\n")));
 }

@@ -14,11 +14,11 @@
 namespace selfsim {
 namespace {
 
+using test_support::thrown_message;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-using test_support::thrown_message;
 
 static_assert(!std::is_copy_constructible_v<ContextScope>);
 static_assert(!std::is_copy_assignable_v<ContextScope>);
@@ -200,9 +200,7 @@ TEST(ContextScope, ScopesCanLiveInContainers) {
 // An action that runs for many ticks keeps its scope as a member.
 class LongAction {
  public:
-  explicit LongAction(Context& parent) : scope_(parent.begin_context("long_action")) {
-    scope_->set("ticks", 0);
-  }
+  explicit LongAction(Context& parent) : scope_(parent.begin_context("long_action")) { scope_->set("ticks", 0); }
   void tick() { scope_->set("ticks", scope_->get<std::int64_t>("ticks") + 1); }
   [[nodiscard]] std::int64_t ticks() const { return scope_->get<std::int64_t>("ticks"); }
   [[nodiscard]] double speed() const { return scope_->get<double>("speed"); }

@@ -100,7 +100,8 @@ TEST(PluginLoader, DuplicateTypeLeavesRegistryUnchanged) {
   loader.load(fixture("fixture_good"));
   const auto before = registry.type_names();
   std::string message = load_error(registry, fixture("fixture_same_types"));
-  EXPECT_THAT(message, HasSubstr("registers type 'sensor.fixture_counter', which plugin 'fixture_good' already registered"));
+  EXPECT_THAT(message,
+              HasSubstr("registers type 'sensor.fixture_counter', which plugin 'fixture_good' already registered"));
   EXPECT_THAT(message, HasSubstr("nothing from 'fixture_same_types' was registered"));
   EXPECT_EQ(registry.type_names(), before);
   EXPECT_EQ(registry.find("sensor.fixture_fresh"), nullptr);

@@ -1,8 +1,8 @@
 // Percept kinds loaded from plugins: registered beside the component types, refused with
 // the registry unchanged when the name exists (as a kind or a type), and the percepts a
 // plugin's kind builds keep its library loaded after the registry is gone.
-#include <gmock/gmock.h>
 #include <dlfcn.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -78,8 +78,9 @@ TEST(PerceptKinds, ADuplicateKindLeavesTheRegistryAsItWas) {
   const auto kinds = registry.extension_names();
   const auto plugins = registry.plugins().size();
   const std::string message = load_error(registry, fixture("fixture_same_percept_kind"));
-  EXPECT_THAT(message, HasSubstr("plugin 'fixture_same_percept_kind' registers percept kind 'percept.fixture_pressure', "
-                                 "which plugin 'fixture_percept_kind' already registered"));
+  EXPECT_THAT(message,
+              HasSubstr("plugin 'fixture_same_percept_kind' registers percept kind 'percept.fixture_pressure', "
+                        "which plugin 'fixture_percept_kind' already registered"));
   EXPECT_THAT(message, HasSubstr("nothing from 'fixture_same_percept_kind' was registered"));
   EXPECT_EQ(registry.type_names(), types);
   EXPECT_EQ(registry.extension_names(), kinds);

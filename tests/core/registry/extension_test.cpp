@@ -21,7 +21,8 @@ ExtensionInfo gait(const std::string& name, int steps) {
 }
 
 TypeInfo type(const std::string& name) {
-  return TypeInfo{name, "", std::nullopt, {}, [](const ComponentArgs&) -> std::unique_ptr<Component> { return nullptr; }};
+  return TypeInfo{
+      name, "", std::nullopt, {}, [](const ComponentArgs&) -> std::unique_ptr<Component> { return nullptr; }};
 }
 
 PluginInfo plugin(const std::string& name) { return PluginInfo{name, "1.0.0", "", "", "", {}}; }
@@ -65,7 +66,8 @@ TEST(RegistryExtensions, RefusesMalformedOnesAndClashesLeavingTheRegistryAsItWas
   }
   ExtensionInfo no_factory = gait("gait.pace", 2);
   no_factory.factory.reset();
-  EXPECT_THAT(commit_error(registry, "second", {}, {no_factory}), HasSubstr("registers gait 'gait.pace' without a factory"));
+  EXPECT_THAT(commit_error(registry, "second", {}, {no_factory}),
+              HasSubstr("registers gait 'gait.pace' without a factory"));
   ExtensionInfo no_point = gait("gait.pace", 2);
   no_point.point.clear();
   EXPECT_THAT(commit_error(registry, "second", {}, {no_point}), HasSubstr("without naming its extension point"));

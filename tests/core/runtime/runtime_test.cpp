@@ -40,7 +40,8 @@ std::string run_demo_to_jsonl(const fs::path& out, std::uint64_t seed) {
 
 Config real_clock_config(const std::string& extra_components = "") {
   return parse_config(std::string(R"(plugins:
-  search_paths: [)") + SELFSIM_TEST_PLUGIN_DIR + R"(]
+  search_paths: [)") + SELFSIM_TEST_PLUGIN_DIR +
+                          R"(]
   load: [example]
 scheduler: {rate_hz: 200, clock: real, duration_s: 0}
 components:
@@ -175,7 +176,8 @@ TEST(ControlServer, LoadAddStatusAndStopOverTheSocket) {
   ::close(fd);
   running.join();
   bool joined = false;
-  for (const auto& e : log.events()) joined = joined || (e.type == "component_joined" && e.payload["component"] == "counter");
+  for (const auto& e : log.events())
+    joined = joined || (e.type == "component_joined" && e.payload["component"] == "counter");
   EXPECT_TRUE(joined);
 }
 

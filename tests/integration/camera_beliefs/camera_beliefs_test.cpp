@@ -9,16 +9,16 @@
 
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "../../support/files.hpp"
 #include "selfsim/belief_system/belief_system.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
-using ::testing::UnorderedElementsAre;
 using test_support::read_text;
+using ::testing::UnorderedElementsAre;
 namespace fs = std::filesystem;
 
 namespace {
@@ -62,7 +62,8 @@ Config replay(const std::string& video) {
   return parse_config(R"(plugins: {load: [opencv_camera, vision, perception, belief]}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 75}
 components:
-  - {name: camera, type: sensor.opencv_camera, params: {file: )" + video + R"(, calibration: cameras/overhead.yaml, rate_divisor: 10}}
+  - {name: camera, type: sensor.opencv_camera, params: {file: )" +
+                          video + R"(, calibration: cameras/overhead.yaml, rate_divisor: 10}}
   - {name: vision, type: percept.vision, params: {calibration: cameras/overhead.yaml}}
   - name: perception
     type: percept.tree
@@ -103,11 +104,12 @@ Eigen::Vector3d position(const Event& e) {
 TEST(CameraBeliefs, TheDemoGivesABeliefForEachButtonAndTheHandWithTheLitHistory) {
   const std::string video = temp("camera_demo.avi").string();
   const RunResult demo = run(recorded_demo(video));
-  EXPECT_THAT(belief_lines(demo.events),
-              ::testing::ElementsAre("belief_created:button_1:button:red:lit", "belief_created:button_2:button:green:unlit",
-                                     "belief_created:button_3:button:blue:unlit", "belief_created:hand_1:hand:",
-                                     "belief_changed:button_1:button:red:unlit",    // the robot pushes red off
-                                     "belief_changed:button_3:button:blue:lit"));  // then blue on
+  EXPECT_THAT(
+      belief_lines(demo.events),
+      ::testing::ElementsAre("belief_created:button_1:button:red:lit", "belief_created:button_2:button:green:unlit",
+                             "belief_created:button_3:button:blue:unlit", "belief_created:hand_1:hand:",
+                             "belief_changed:button_1:button:red:unlit",   // the robot pushes red off
+                             "belief_changed:button_3:button:blue:lit"));  // then blue on
   // The beliefs change when the world's buttons toggle (within one camera frame).
   std::map<std::string, double> toggled;
   for (const auto& e : demo.events) {
@@ -117,10 +119,14 @@ TEST(CameraBeliefs, TheDemoGivesABeliefForEachButtonAndTheHandWithTheLitHistory)
   EXPECT_NEAR(first(demo.events, "belief_changed", "button_1")->t, toggled["red"], 0.1 + 1e-9);
   EXPECT_NEAR(first(demo.events, "belief_changed", "button_3")->t, toggled["blue"], 0.1 + 1e-9);
   // Where the world has them (buttons.yaml: caps 3 cm above the table top).
-  EXPECT_LT((position(*first(demo.events, "belief_created", "button_1")) - Eigen::Vector3d(0.27, -0.06, 0.03)).norm(), 0.004);
-  EXPECT_LT((position(*first(demo.events, "belief_created", "button_2")) - Eigen::Vector3d(0.36, -0.30, 0.03)).norm(), 0.004);
-  EXPECT_LT((position(*first(demo.events, "belief_created", "button_3")) - Eigen::Vector3d(0.34, -0.17, 0.03)).norm(), 0.004);
-  EXPECT_LT((position(*first(demo.events, "belief_created", "hand_1")).head<2>() - Eigen::Vector2d(0.78, 0.15)).norm(), 0.006);
+  EXPECT_LT((position(*first(demo.events, "belief_created", "button_1")) - Eigen::Vector3d(0.27, -0.06, 0.03)).norm(),
+            0.004);
+  EXPECT_LT((position(*first(demo.events, "belief_created", "button_2")) - Eigen::Vector3d(0.36, -0.30, 0.03)).norm(),
+            0.004);
+  EXPECT_LT((position(*first(demo.events, "belief_created", "button_3")) - Eigen::Vector3d(0.34, -0.17, 0.03)).norm(),
+            0.004);
+  EXPECT_LT((position(*first(demo.events, "belief_created", "hand_1")).head<2>() - Eigen::Vector2d(0.78, 0.15)).norm(),
+            0.006);
   EXPECT_EQ(first(demo.events, "belief_created", "hand_1")->payload["agent"], "human");
   // The lit history each button belief keeps.
   using L = std::vector<std::optional<bool>>;
@@ -140,7 +146,8 @@ TEST(CameraBeliefs, TheDemoGivesABeliefForEachButtonAndTheHandWithTheLitHistory)
     EXPECT_LT((position(*a) - position(*b)).norm(), 0.004) << id;
   }
   for (const char* id : {"button_1", "button_3"}) {
-    EXPECT_DOUBLE_EQ(first(replayed.events, "belief_changed", id)->t, first(demo.events, "belief_changed", id)->t) << id;
+    EXPECT_DOUBLE_EQ(first(replayed.events, "belief_changed", id)->t, first(demo.events, "belief_changed", id)->t)
+        << id;
   }
   fs::remove_all(temp("").parent_path());
 }

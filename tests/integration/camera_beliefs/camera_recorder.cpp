@@ -14,7 +14,9 @@ namespace ps = selfsim::perception_system;
 class VideoRecorder final : public selfsim::Component {
  public:
   explicit VideoRecorder(const selfsim::ComponentArgs& args)
-      : input_(args.params.get_string("input")), file_(args.params.get_string("file")), fps_(args.params.get_double("fps")) {}
+      : input_(args.params.get_string("input")),
+        file_(args.params.get_string("file")),
+        fps_(args.params.get_double("fps")) {}
 
   void configure(selfsim::Setup& setup) override { in_ = setup.consume<ps::CameraFrame>(input_); }
 
@@ -45,8 +47,9 @@ class VideoRecorder final : public selfsim::Component {
 }  // namespace
 
 SELFSIM_PLUGIN(camera_recorder, "0.1.0") {
-  registrar.add<VideoRecorder>("percept.video_recorder", "Writes CameraFrame values to a video file (tests)",
-                               {selfsim::ParamSpec::String("input", "camera.image", "Channel of CameraFrame values"),
-                                selfsim::ParamSpec::Path("file", "", "The video file to write").required(),
-                                selfsim::ParamSpec::Double("fps", 10.0, "Frame rate written in the file").at_least(0.1)});
+  registrar.add<VideoRecorder>(
+      "percept.video_recorder", "Writes CameraFrame values to a video file (tests)",
+      {selfsim::ParamSpec::String("input", "camera.image", "Channel of CameraFrame values"),
+       selfsim::ParamSpec::Path("file", "", "The video file to write").required(),
+       selfsim::ParamSpec::Double("fps", 10.0, "Frame rate written in the file").at_least(0.1)});
 }

@@ -38,8 +38,8 @@ extern char** environ;
 
 namespace udp = selfsim::motor_system::udp;
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using selfsim::test_support::ServerProcess;
+using ::testing::HasSubstr;
 
 namespace {
 
@@ -228,7 +228,8 @@ class FaultProxy {
       } else {
         bytes[4] = static_cast<std::uint8_t>(udp::kProtocolVersion + 1);
         const std::uint32_t crc = udp::crc32_of(std::span<const std::uint8_t>(bytes.data(), bytes.size() - 4));
-        for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
+        for (int i = 0; i < 4; ++i)
+          bytes[bytes.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
       }
       deliver(bytes);
       return;
@@ -251,8 +252,8 @@ class FaultProxy {
       if (p[0].revents & POLLIN) {
         buffer.resize(65536);
         socklen_t n = sizeof sender;
-        const ssize_t got = ::recvfrom(front_.fd(), buffer.data(), buffer.size(), 0,
-                                       reinterpret_cast<sockaddr*>(&sender), &n);
+        const ssize_t got =
+            ::recvfrom(front_.fd(), buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&sender), &n);
         if (got >= 0) {
           have_sender = true;
           received_++;
@@ -382,9 +383,10 @@ TEST(MotorServerFaults, SurvivesLossReorderingDuplicatesAndGarbageAndCountsThemE
   ASSERT_TRUE(in) << "no statistics written";
   const nlohmann::json stats = nlohmann::json::parse(in);
   const Expected expected = simulate(delivered);
-  std::cout << "proxy: " << proxy.received() << " received, " << delivered.size() << " delivered, " << faults.dropped << " dropped, " << faults.reordered
-            << " reordered, " << faults.duplicated << " duplicated, " << faults.truncated << " truncated, "
-            << faults.corrupted << " corrupted, " << faults.foreign << " foreign; server: " << stats.dump() << "\n";
+  std::cout << "proxy: " << proxy.received() << " received, " << delivered.size() << " delivered, " << faults.dropped
+            << " dropped, " << faults.reordered << " reordered, " << faults.duplicated << " duplicated, "
+            << faults.truncated << " truncated, " << faults.corrupted << " corrupted, " << faults.foreign
+            << " foreign; server: " << stats.dump() << "\n";
 
   // Every datagram the proxy delivered arrived (the heartbeat is the one more).
   ASSERT_EQ(stats["received"].get<std::size_t>(), delivered.size() + 1) << "the kernel dropped datagrams";
@@ -398,7 +400,8 @@ TEST(MotorServerFaults, SurvivesLossReorderingDuplicatesAndGarbageAndCountsThemE
   EXPECT_GT(expected.stale, 0u);
   EXPECT_GT(expected.duplicates, 0u);
   EXPECT_GT(expected.gaps, 0u);
-  for (const auto& reason : {"too_short", "length_mismatch", "bad_checksum", "bad_magic", "bad_version", "non_finite"}) {
+  for (const auto& reason :
+       {"too_short", "length_mismatch", "bad_checksum", "bad_magic", "bad_version", "non_finite"}) {
     const std::uint64_t want = expected.malformed.count(reason) ? expected.malformed.at(reason) : 0;
     EXPECT_EQ(stats["malformed"][reason].get<std::uint64_t>(), want) << reason;
   }

@@ -98,7 +98,8 @@ TEST(MotorVirtualWorld, AGuardRefusalFailsThePushAndTellsTheActionWhy) {
   // across the table: the push toward blue comes within the hand's margin.
   std::string world = read_text(kSource + "/configs/worlds/buttons.yaml");
   world = std::regex_replace(world, std::regex(", on: true"), "");
-  world = std::regex_replace(world, std::regex("position: \\[0.78, 0.15, 0.12\\]"), "position: [0.40, -0.17, 0.075], margin: 0.02");
+  world = std::regex_replace(world, std::regex("position: \\[0.78, 0.15, 0.12\\]"),
+                             "position: [0.40, -0.17, 0.075], margin: 0.02");
   world = std::regex_replace(world, std::regex("from: \\[0.87, 0.15, 0.125\\], to: \\[1.12, 0.15, 0.21\\]"),
                              "from: [0.49, -0.17, 0.075], to: [1.12, 0.15, 0.21]");
   const std::string config = variant("blocked", world);

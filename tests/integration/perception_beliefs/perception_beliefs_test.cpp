@@ -48,15 +48,15 @@ TEST(PerceptionBeliefs, TheDemoGivesTheExpectedBeliefEvents) {
   const auto events = run_demo();
   EXPECT_THAT(summary(events, "belief_"),
               ElementsAre("belief_created:button_1", "belief_created:lock_1", "belief_created:block_1",
-                          "belief_created:human_hand",                                    //
-                          "belief_changed:human_hand:[\"position\"]",                     // 0.8 s
-                          "belief_changed:human_hand:[\"position\"]",                     // 0.9 s
-                          "belief_changed:button_1:[\"lit\"]",                            // 1.0 s
-                          "belief_changed:human_hand:[\"position\"]",                     // 1.0 s
-                          "belief_changed:human_hand:[\"position\"]",                     // 1.1 s
-                          "belief_culled:block_1",                                        // taken away at 1.5 s
-                          "belief_culled:button_1", "belief_culled:lock_1",               // camera stale
-                          "belief_created:button_1", "belief_created:lock_1"));           // camera back
+                          "belief_created:human_hand",                           //
+                          "belief_changed:human_hand:[\"position\"]",            // 0.8 s
+                          "belief_changed:human_hand:[\"position\"]",            // 0.9 s
+                          "belief_changed:button_1:[\"lit\"]",                   // 1.0 s
+                          "belief_changed:human_hand:[\"position\"]",            // 1.0 s
+                          "belief_changed:human_hand:[\"position\"]",            // 1.1 s
+                          "belief_culled:block_1",                               // taken away at 1.5 s
+                          "belief_culled:button_1", "belief_culled:lock_1",      // camera stale
+                          "belief_created:button_1", "belief_created:lock_1"));  // camera back
 
   const Event* lit = first(events, "belief_changed", "button_1");
   ASSERT_NE(lit, nullptr);

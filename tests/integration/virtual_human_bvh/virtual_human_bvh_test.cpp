@@ -27,10 +27,10 @@
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
-using ::testing::HasSubstr;
 using test_support::CapturedFrame;
 using test_support::of_type;
 using test_support::read_text;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 namespace {
@@ -200,17 +200,18 @@ TEST(VirtualHumanBvh, TheRecordingPlayedThroughBvhFileGivesTheLiveReadingsAtTheS
   ASSERT_EQ(failures(run), "");
   ASSERT_FALSE(run.frames.empty());
   const std::size_t n = run.frames.size();
-  const std::string yaml = "description: the virtual human's recording played back\n"
-                           "seed: 1\n"
-                           "plugins: {load: [bvh]}\n"
-                           "scheduler: {rate_hz: 100, clock: sim, duration_s: " +
-                           nlohmann::json(static_cast<double>(n + 20) / 100.0).dump() +
-                           "}\n"
-                           "components:\n"
-                           "  - {name: suit, type: sensor.bvh_file, params: {file: " +
-                           quoted(recording().string()) +
-                           ", units: cm}}\n"
-                           "  - {name: probe, type: percept.mocap_probe, params: {input: mocap}}\n";
+  const std::string yaml =
+      "description: the virtual human's recording played back\n"
+      "seed: 1\n"
+      "plugins: {load: [bvh]}\n"
+      "scheduler: {rate_hz: 100, clock: sim, duration_s: " +
+      nlohmann::json(static_cast<double>(n + 20) / 100.0).dump() +
+      "}\n"
+      "components:\n"
+      "  - {name: suit, type: sensor.bvh_file, params: {file: " +
+      quoted(recording().string()) +
+      ", units: cm}}\n"
+      "  - {name: probe, type: percept.mocap_probe, params: {input: mocap}}\n";
   const RunRecord played = run_config(yaml, "virtual_human_bvh_file.yaml");
   ASSERT_EQ(failures(played), "");
   EXPECT_EQ(played.ticks, n + 20);
@@ -243,10 +244,9 @@ TEST(VirtualHumanBvh, TheRecordingStreamedOverLoopbackGivesTheLiveReadingsInOrde
   ASSERT_EQ(lines.size(), run.frames.size());
 
   test_support::PacedLineServer server(header, lines, 100);
-  test_support::ComponentRig rig(std::string(SELFSIM_PLUGIN_DIR) + "/selfsim_bvh.so", "sensor.bvh_stream",
-                                 {{"port", server.port()}, {"units", "cm"}, {"reconnect_s", 0.05},
-                                  {"stale_after_s", 60.0}},
-                                 "suit");
+  test_support::ComponentRig rig(
+      std::string(SELFSIM_PLUGIN_DIR) + "/selfsim_bvh.so", "sensor.bvh_stream",
+      {{"port", server.port()}, {"units", "cm"}, {"reconnect_s", 0.05}, {"stale_after_s", 60.0}}, "suit");
   auto frames = rig.consume<mocap::MocapFrame>("mocap");
   rig.start();
   test_support::FrameCapture capture;
@@ -277,7 +277,8 @@ TEST(VirtualHumanBvh, BvhExportWritesTheScenarioThatBvhInfoReads) {
   std::string output, errors;
   ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(out), &output, &errors), 0) << output << errors;
   std::smatch said;
-  ASSERT_TRUE(std::regex_search(output, said, std::regex(R"(9 joints, (\d+) frames at 100 Hz \(([0-9.]+) s, (\d+) ticks\))")))
+  ASSERT_TRUE(
+      std::regex_search(output, said, std::regex(R"(9 joints, (\d+) frames at 100 Hz \(([0-9.]+) s, (\d+) ticks\))")))
       << output;
   const std::size_t ticks = std::stoul(said[3].str());
   EXPECT_EQ(std::stoul(said[1].str()), ticks);  // a frame every tick
@@ -311,9 +312,12 @@ TEST(VirtualHumanBvh, BvhExportIsTheSameForTheSameSeedAndDiffersForAnother) {
   const fs::path a = scratch("seed5_a.bvh");
   const fs::path b = scratch("seed5_b.bvh");
   const fs::path c = scratch("seed6.bvh");
-  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(a) + " --seed 5", &output, &errors), 0) << errors;
-  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(b) + " --seed 5", &output, &errors), 0) << errors;
-  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(c) + " --seed 6", &output, &errors), 0) << errors;
+  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(a) + " --seed 5", &output, &errors), 0)
+      << errors;
+  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(b) + " --seed 5", &output, &errors), 0)
+      << errors;
+  ASSERT_EQ(cli("bvh export " + in_quotes(kScenario) + " " + in_quotes(c) + " --seed 6", &output, &errors), 0)
+      << errors;
   const std::string first = read_text(a);
   ASSERT_FALSE(first.empty());
   EXPECT_TRUE(first == read_text(b)) << "two exports with --seed 5 differ";
@@ -338,8 +342,8 @@ TEST(VirtualHumanBvh, TheEventLogSaysTheHumanPressedRedAndGreenSlippedOffBlueAnd
     const char* motion;
     const char* object;
   };
-  const std::vector<Step> steps = {{"press", "red"},      {"pause", ""}, {"press", "blue"}, {"press", "green"},
-                                   {"press_air", ""},     {"wave", ""},  {"point", "blue"}, {"face", ""}};
+  const std::vector<Step> steps = {{"press", "red"},  {"pause", ""}, {"press", "blue"}, {"press", "green"},
+                                   {"press_air", ""}, {"wave", ""},  {"point", "blue"}, {"face", ""}};
   std::vector<Event> motions;
   for (const auto& e : run.events) {
     if (e.type == "human_motion_started" || e.type == "human_motion_ended") motions.push_back(e);

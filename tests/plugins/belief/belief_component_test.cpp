@@ -34,12 +34,14 @@ changes:
   return parse_config(std::string(R"(plugins: {load: [scripted_percepts, perception, belief]}
 scheduler: {rate_hz: 10, clock: sim, duration_s: 1.0}
 components:
-  - {name: camera, type: sensor.scripted_percepts, params: {scenario: )") + scenario.string() + R"(}}
+  - {name: camera, type: sensor.scripted_percepts, params: {scenario: )") +
+                          scenario.string() + R"(}}
   - name: perception
     type: percept.tree
     params:
       tree: [{kind: visual, children: [{kind: position}, {kind: object_class, name: button}, {kind: object_class, name: lock}, {kind: lit}]}]
-  - {name: beliefs, type: belief.system, params: {)" + belief_params + R"(}}
+  - {name: beliefs, type: belief.system, params: {)" +
+                          belief_params + R"(}}
 )",
                       "belief_test.yaml");
 }

@@ -9,8 +9,8 @@
 #include "selfsim/runtime/runtime.hpp"
 
 using namespace selfsim;
-using ::testing::HasSubstr;
 using test_support::of_type;
+using ::testing::HasSubstr;
 
 namespace {
 
@@ -20,14 +20,16 @@ std::string config_text(const std::string& script, bool with_guard = true) {
   return R"(
 seed: 1
 plugins:
-  search_paths: [")" + std::string(SELFSIM_TEST_PLUGIN_DIR) + R"("]
+  search_paths: [")" +
+         std::string(SELFSIM_TEST_PLUGIN_DIR) + R"("]
   load: [virtual_world, collision_guard, virtual_robot, motor_path_probes]
 robot: {model: robots/leo/leo.urdf}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 0.3}
 components:
   - {name: world, type: world.virtual, params: {file: worlds/buttons.yaml}}
   - {name: probe, type: sensor.motor_path_probe}
-  - {name: targets, type: motor.scripted_targets, params: {script: )" + script + R"(}}
+  - {name: targets, type: motor.scripted_targets, params: {script: )" +
+         script + R"(}}
 )" + (with_guard ? "  - {name: guard, type: guard.collision, params: {world: world}}\n" : "") +
          "  - {name: robot, type: actuator.virtual_robot}\n";
 }
@@ -43,7 +45,8 @@ std::vector<Event> run(const std::string& text) {
 }  // namespace
 
 TEST(GuardComponent, ANaNATargetOfTheWrongSizeAndAJumpAreRefusedAndNeverReachTheRobot) {
-  const auto events = run(config_text(R"([{tick: 3, do: not_a_number}, {tick: 6, do: too_short}, {tick: 9, do: too_fast}])"));
+  const auto events =
+      run(config_text(R"([{tick: 3, do: not_a_number}, {tick: 6, do: too_short}, {tick: 9, do: too_fast}])"));
   const auto rejected = of_type(events, "guard_rejected");
   ASSERT_EQ(rejected.size(), 3u);
   EXPECT_EQ(rejected[0].payload["reason"], "nan");

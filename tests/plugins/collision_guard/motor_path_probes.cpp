@@ -75,7 +75,8 @@ class MotorPathProbe final : public Component {
 }  // namespace
 
 SELFSIM_PLUGIN(motor_path_probes, "1.0.0") {
-  registrar.add<ScriptedTargets>("motor.scripted_targets", "Scripted joint targets for the guard's tests",
-                                 {ParamSpec::Json("script", nlohmann::json::array(), "[{tick, do: not_a_number|too_short|too_fast|move}]")});
+  registrar.add<ScriptedTargets>(
+      "motor.scripted_targets", "Scripted joint targets for the guard's tests",
+      {ParamSpec::Json("script", nlohmann::json::array(), "[{tick, do: not_a_number|too_short|too_fast|move}]")});
   registrar.add<MotorPathProbe>("sensor.motor_path_probe", "Reports the robot's joint state and the world's robot");
 }

@@ -22,7 +22,8 @@ robot: {model: robots/leo/leo.urdf}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 4}
 components:
   - {name: world, type: world.virtual, params: {file: worlds/buttons.yaml}}
-  - {name: motor, type: motor.pose_graph, params: )" + motor_params + R"(}
+  - {name: motor, type: motor.pose_graph, params: )" +
+         motor_params + R"(}
   - {name: guard, type: guard.collision, params: {world: world}}
   - {name: robot, type: actuator.virtual_robot}
 )";
@@ -47,16 +48,15 @@ TEST(MotorComponent, APlayListNamingAnUnknownMovementIsRefused) {
 }
 
 TEST(MotorComponent, AMissingPoseGraphIsRefused) {
-  EXPECT_THAT(prepare_error(config_text("{graph: robots/leo/no_such_graph.yaml}")),
-              HasSubstr("no_such_graph.yaml"));
+  EXPECT_THAT(prepare_error(config_text("{graph: robots/leo/no_such_graph.yaml}")), HasSubstr("no_such_graph.yaml"));
 }
 
 TEST(MotorComponent, ReportsEachMovementWithItsPlaceInThePoseGraph) {
   EventLog log;
   log.keep_in_memory();
-  Runtime runtime(parse_config(config_text("{graph: robots/leo/posegraph.yaml, play: [nod, rest]}"),
-                               kConfigs + "/motor_test.yaml"),
-                  log);
+  Runtime runtime(
+      parse_config(config_text("{graph: robots/leo/posegraph.yaml, play: [nod, rest]}"), kConfigs + "/motor_test.yaml"),
+      log);
   runtime.run();
   std::vector<std::string> seen;
   for (const auto& e : log.events()) {

@@ -38,8 +38,10 @@ Config config(const std::string& tree_text) {
   return parse_config(std::string(R"(plugins: {load: [scripted_percepts, perception]}
 scheduler: {rate_hz: 10, clock: sim, duration_s: 1.5}
 components:
-  - {name: camera, type: sensor.scripted_percepts, params: {scenario: )") + scenario.string() + R"(}}
-  - {name: perception, type: percept.tree, params: {file: )" + tree.string() + R"(, stale_after_s: 0.45}}
+  - {name: camera, type: sensor.scripted_percepts, params: {scenario: )") +
+                          scenario.string() + R"(}}
+  - {name: perception, type: percept.tree, params: {file: )" +
+                          tree.string() + R"(, stale_after_s: 0.45}}
 )",
                       "percept_tree_test.yaml");
 }
@@ -67,7 +69,7 @@ TEST(PerceptTreeComponent, DropsBadReadingsCountsThemAndReportsAStaleSensor) {
   const auto stale = of_type(log, "sensor_stale");
   ASSERT_EQ(stale.size(), 1u);
   EXPECT_EQ(stale[0].payload["sensor"], "camera");
-  EXPECT_NEAR(stale[0].t, 0.9, 1e-9);  // last datum at 0.4; silent for more than 0.45 s
+  EXPECT_NEAR(stale[0].t, 0.9, 1e-9);                      // last datum at 0.4; silent for more than 0.45 s
   EXPECT_EQ(of_type(log, "sensor_recovered").size(), 0u);  // the gap lasts beyond the run
 
   auto* channel = runtime.bus().consume<perception_system::PerceptionStats>("test", "collections.stats").latest();

@@ -33,7 +33,8 @@ Config config(const std::string& tree_text) {
 scheduler: {rate_hz: 10, clock: sim, duration_s: 0.5}
 components:
   - {name: pad, type: sensor.pressure_pad, params: {readings: [5, 20, 40]}}
-  - {name: perception, type: percept.tree, params: {file: )") + tree.string() + R"(}}
+  - {name: perception, type: percept.tree, params: {file: )") +
+                          tree.string() + R"(}}
   - {name: probe, type: belief.collection_probe}
 )",
                       "percept_kinds_test.yaml");
@@ -95,8 +96,9 @@ TEST(PerceptTreePluginKinds, ATreeUsesAKindFromAPlugin) {
 
 TEST(PerceptTreePluginKinds, AnUnknownKindNamesItsLocationAndTheNearestPluginKind) {
   EventLog log;
-  Runtime runtime(config("percepts:\n  - kind: modality\n    modality: other\n    children:\n      - {kind: presure}\n"),
-                  log, test_plugins());
+  Runtime runtime(
+      config("percepts:\n  - kind: modality\n    modality: other\n    children:\n      - {kind: presure}\n"), log,
+      test_plugins());
   try {
     runtime.prepare();
     FAIL() << "no error";
@@ -143,7 +145,8 @@ TEST(PerceptTreePluginKinds, PluginsCommandListsAndDescribesTheKind) {
 
   const Result text = run_cli("plugins --load " + test_plugin_file(), true);
   EXPECT_EQ(text.status, 0) << text.output;
-  EXPECT_THAT(text.output, HasSubstr("percept.pressure [percept kind, 'kind: pressure' in a percept.tree's tree] — pad pressure"));
+  EXPECT_THAT(text.output,
+              HasSubstr("percept.pressure [percept kind, 'kind: pressure' in a percept.tree's tree] — pad pressure"));
 
   const Result describe = run_cli("plugins --describe percept.pressure --load " + test_plugin_file(), true);
   EXPECT_EQ(describe.status, 0) << describe.output;

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "harness.hpp"
-#include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/guard/allowed_cache.hpp"
+#include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/robot/model_cache.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
@@ -59,9 +59,13 @@ TEST(Leo, ReachingOverTheTableTheFingertipPushesTheBlueButton) {
   // README joints (the right wrist roll back to 0 as well), the torso, and curls the middle
   // and ring fingers so the index finger leads, as Leo's push does.
   Eigen::VectorXd reach = q0;
-  for (const auto& [joint, value] : std::vector<std::pair<std::string, double>>{
-           {"torso_pitch", 0.2}, {"right_shoulder_pitch", 0.4354}, {"right_elbow", 0.6}, {"right_wrist_pitch", 0.0},
-           {"right_wrist_roll", 0.0}, {"right_middle", 1.5}, {"right_ring", 1.5}}) {
+  for (const auto& [joint, value] : std::vector<std::pair<std::string, double>>{{"torso_pitch", 0.2},
+                                                                                {"right_shoulder_pitch", 0.4354},
+                                                                                {"right_elbow", 0.6},
+                                                                                {"right_wrist_pitch", 0.0},
+                                                                                {"right_wrist_roll", 0.0},
+                                                                                {"right_middle", 1.5},
+                                                                                {"right_ring", 1.5}}) {
     reach[static_cast<Eigen::Index>(model->dof_index(joint))] = value;
   }
   auto move = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {

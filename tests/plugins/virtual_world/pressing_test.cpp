@@ -183,8 +183,7 @@ TEST_F(Pressing, TheStateChannelAndTheEventsTellWhatHappened) {
   EXPECT_EQ(h.events.events.front().type, "world_ready");
   std::vector<std::string> names;
   for (const auto& o : ready[0].payload["objects"]) names.push_back(o["name"]);
-  EXPECT_THAT(names,
-              ElementsAre("table", "blue", "green", "red", "human_hand", "human_forearm", "human_upper_arm"));
+  EXPECT_THAT(names, ElementsAre("table", "blue", "green", "red", "human_hand", "human_forearm", "human_upper_arm"));
   EXPECT_EQ(ready[0].payload["objects"][0]["size"], nlohmann::json({0.80, 1.20, 0.04}));
   EXPECT_EQ(ready[0].payload["robot"]["name"], "pointer");
   EXPECT_EQ(ready[0].payload["buttons"][0]["locked_by"], "red");

@@ -62,16 +62,16 @@ TEST(WorldFile, ButtonsIntoButtonsAreRefusedNamingBoth) {
   - {id: a, color: red, position: [0.30, 0.0, 0.0]}
   - {id: b, color: red, position: [0.32, 0.0, 0.0]}
 )");
-  EXPECT_THAT(message, HasSubstr(at("overlap", 3, 5) + ": button 'a' and button 'b' (" + at("overlap", 4, 5) +
-                                 ") overlap by"));
+  EXPECT_THAT(message,
+              HasSubstr(at("overlap", 3, 5) + ": button 'a' and button 'b' (" + at("overlap", 4, 5) + ") overlap by"));
 }
 
 TEST(WorldFile, AButtonSunkIntoTheTableIsRefused) {
   const std::string message = refusal("sunk", kTable + R"(buttons:
   - {id: a, color: red, position: [0.30, 0.0, -0.005]}
 )");
-  EXPECT_THAT(message, HasSubstr(at("sunk", 3, 5) + ": button 'a' sinks 5.0 mm into the table (" + at("sunk", 1, 8) +
-                                 ")"));
+  EXPECT_THAT(message,
+              HasSubstr(at("sunk", 3, 5) + ": button 'a' sinks 5.0 mm into the table (" + at("sunk", 1, 8) + ")"));
 }
 
 TEST(WorldFile, AButtonOffTheTableIsRefused) {
@@ -114,8 +114,9 @@ TEST(WorldFile, ARobotStartingInsideAButtonIsRefused) {
 TEST(WorldFile, TheRobotsInitialJointsAreChecked) {
   EXPECT_THAT(refusal("joint_name", buttons_world("robot: {initial: {zz: 0.1}}\n"), true),
               HasSubstr(at("joint_name", 11, 19) + ": robot 'pointer' has no joint 'zz' (did you mean 'z'?)"));
-  EXPECT_THAT(refusal("joint_limit", buttons_world("robot: {initial: {x: 3.0}}\n"), true),
-              HasSubstr(at("joint_limit", 11, 19) + ": the initial position 3.000000 of joint 'x' is outside its limits"));
+  EXPECT_THAT(
+      refusal("joint_limit", buttons_world("robot: {initial: {x: 3.0}}\n"), true),
+      HasSubstr(at("joint_limit", 11, 19) + ": the initial position 3.000000 of joint 'x' is outside its limits"));
   // A robot that starts above the table, over the far half: fine.
   WorldHarness h(write("joints_ok.yaml", buttons_world("robot: {initial: {x: 0.6, z: 0.2}}\n")), pointer_urdf());
   EXPECT_EQ(h.world->state().robot_joints, Eigen::Vector3d(0.6, 0.0, 0.2));
@@ -135,10 +136,11 @@ TEST(WorldFile, WrongTypesMissingFieldsAndNonPositiveSizesAreRefused) {
   - {id: a, color: red, position: [0.30, 0.0, 0.0], radius: big}
 )"),
               HasSubstr(at("type", 3, 61) + ": 'radius' of button 'a' must be a number, not 'big'"));
-  EXPECT_THAT(refusal("vector", kTable + R"(buttons:
+  EXPECT_THAT(
+      refusal("vector", kTable + R"(buttons:
   - {id: a, color: red, position: [0.30, 0.0]}
 )"),
-              HasSubstr(at("vector", 3, 35) + ": 'position' of button 'a' must be three numbers [x, y, z], not a list of 2"));
+      HasSubstr(at("vector", 3, 35) + ": 'position' of button 'a' must be three numbers [x, y, z], not a list of 2"));
   EXPECT_THAT(refusal("missing", kTable + R"(buttons:
   - {id: a, color: red}
 )"),

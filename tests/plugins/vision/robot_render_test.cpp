@@ -133,7 +133,10 @@ TEST(RobotRender, ABodyOutsideTheImageIsLeftOut) {
   // Its outline holds the blue button's cap, seen from the camera.
   const auto blue = calibration.project(scene::state().button("blue")->top);
   ASSERT_TRUE(blue);
-  EXPECT_GT(cv::pointPolygonTest(views[0].hull, cv::Point2f(static_cast<float>(blue->x * 16.0), static_cast<float>(blue->y * 16.0)), false), 0.0);
+  EXPECT_GT(
+      cv::pointPolygonTest(views[0].hull,
+                           cv::Point2f(static_cast<float>(blue->x * 16.0), static_cast<float>(blue->y * 16.0)), false),
+      0.0);
   // Called again with nothing: no views left over from the last call.
   EXPECT_TRUE(projector.project(calibration, {}).empty());
 }

@@ -157,7 +157,7 @@ TEST(VisionChain, ABlobWhoseRayMissesThePlaneIsDroppedAndCounted) {
   auto calibration = vision::load_calibration(scene::calibration_path());
   calibration.base_from_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // z forward along x, y down
   cv::Mat image(480, 640, CV_8UC3, cv::Scalar(45, 45, 45));
-  cv::circle(image, {320, 60}, 14, vision::button_colour("red", true), cv::FILLED);   // above the horizon
+  cv::circle(image, {320, 60}, 14, vision::button_colour("red", true), cv::FILLED);    // above the horizon
   cv::circle(image, {320, 400}, 14, vision::button_colour("blue", true), cv::FILLED);  // below it
   vision::VisionChain chain(calibration, {});
   const auto result = chain.process(image, 0.0, "camera");
@@ -201,12 +201,14 @@ TEST(Calibration, AMalformedFileIsNamedWithWhatIsWrong) {
   EXPECT_THAT(load_error(std::string(kGoodCalibration) + "rvec: [1, 2]\n"), HasSubstr("'rvec'"));
   std::string nan = kGoodCalibration;
   nan.replace(nan.find("600., 0., 320."), 4, ".nan");
-  nan += "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\n"
-         "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0.5, 0, 1.3]\n";
+  nan +=
+      "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\n"
+      "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0.5, 0, 1.3]\n";
   EXPECT_THAT(load_error(nan), HasSubstr("'camera_matrix' has a value that is not a finite number"));
   std::string skew = kGoodCalibration;
-  skew += "base_from_camera: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
-          "   data: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  skew +=
+      "base_from_camera: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+      "   data: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
   EXPECT_THAT(load_error(skew), HasSubstr("not a rigid transform"));
   EXPECT_THAT(load_error("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: 3\n"),
               HasSubstr("'camera_matrix' is not an OpenCV matrix"));
@@ -218,12 +220,17 @@ namespace {
 // (with the given calibration).
 Config camera_run(const std::string& vision_calibration, double duration_s = 0.05) {
   return parse_config(std::string(R"(plugins: {load: [virtual_world, virtual_camera, vision]}
-scheduler: {rate_hz: 100, clock: sim, duration_s: )") + std::to_string(duration_s) + R"(}
-robot: {model: )" + SELFSIM_SOURCE_DIR + R"(/configs/robots/leo/leo.urdf}
+scheduler: {rate_hz: 100, clock: sim, duration_s: )") +
+                          std::to_string(duration_s) + R"(}
+robot: {model: )" + SELFSIM_SOURCE_DIR +
+                          R"(/configs/robots/leo/leo.urdf}
 components:
-  - {name: world, type: world.virtual, params: {file: )" + SELFSIM_SOURCE_DIR + R"(/configs/worlds/buttons.yaml}}
-  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" + scene::calibration_path() + R"(}}
-  - {name: vision, type: percept.vision, params: {calibration: )" + vision_calibration + R"(}}
+  - {name: world, type: world.virtual, params: {file: )" +
+                          SELFSIM_SOURCE_DIR + R"(/configs/worlds/buttons.yaml}}
+  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" +
+                          scene::calibration_path() + R"(}}
+  - {name: vision, type: percept.vision, params: {calibration: )" +
+                          vision_calibration + R"(}}
 )",
                       "vision_test.yaml");
 }
@@ -247,8 +254,9 @@ TEST(VisionComponent, PostsPerceptDataForEachFrame) {
 TEST(VisionComponent, FramesThatDoNotFitTheCalibrationAreDroppedAndCounted) {
   std::string small = std::string(kGoodCalibration);
   small.replace(small.find("640"), 3, "320");
-  small += "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\n"
-           "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0.5, 0, 1.3]\n";
+  small +=
+      "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\n"
+      "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0.5, 0, 1.3]\n";
   const auto path = scene::temp("small_calibration.yaml", small);
   EventLog log;
   log.keep_in_memory();
@@ -261,7 +269,8 @@ TEST(VisionComponent, FramesThatDoNotFitTheCalibrationAreDroppedAndCounted) {
   for (const auto& e : log.events()) {
     if (e.type != "camera_frame_rejected") continue;
     counts.push_back(e.payload["rejected"].get<std::uint64_t>());
-    EXPECT_THAT(e.payload["reason"].get<std::string>(), HasSubstr("frame from 'camera' is 640x480, the calibration is 320x480"));
+    EXPECT_THAT(e.payload["reason"].get<std::string>(),
+                HasSubstr("frame from 'camera' is 640x480, the calibration is 320x480"));
   }
   EXPECT_EQ(counts, (std::vector<std::uint64_t>{1, 2, 3, 4, 5}));
 }
@@ -271,7 +280,8 @@ TEST(VisionComponent, ABadColourListIsRefusedWithTheComponentsName) {
   Config config = parse_config(std::string(R"(plugins: {load: [vision]}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 0.01}
 components:
-  - {name: eyes, type: percept.vision, params: {calibration: )") + scene::calibration_path() +
+  - {name: eyes, type: percept.vision, params: {calibration: )") +
+                                   scene::calibration_path() +
                                    R"(, colours: [{name: red, h: [10]}]}}
 )",
                                "bad_colours.yaml");

@@ -122,8 +122,8 @@ class ScriptedServer {
 }  // namespace
 
 TEST(BvhFileSensor, PlaysFramesOnTheRunClockInSuitChannels) {
-  Rig rig("sensor.bvh_file", {{"file", write_clip(10)},
-                              {"joint_map", {{"Hips", "pelvis"}, {"RightArm", "right_shoulder"}}}});
+  Rig rig("sensor.bvh_file",
+          {{"file", write_clip(10)}, {"joint_map", {{"Hips", "pelvis"}, {"RightArm", "right_shoulder"}}}});
   rig.tick(0, 0.005);
   ASSERT_TRUE(rig.frames.has_value());
   const MocapFrame& first = *rig.frames.latest();
@@ -131,7 +131,7 @@ TEST(BvhFileSensor, PlaysFramesOnTheRunClockInSuitChannels) {
   EXPECT_EQ((*first.channels)[0], "pelvis.Xposition");
   EXPECT_EQ((*first.channels)[6], "right_shoulder.Zrotation");
   EXPECT_DOUBLE_EQ(*first.value("pelvis.Yposition"), 1.0);  // 100 cm
-  rig.tick(1, 0.005);  // t = 0.005: still frame 0, held
+  rig.tick(1, 0.005);                                       // t = 0.005: still frame 0, held
   EXPECT_TRUE(rig.frames.events().empty());
   rig.tick(2, 0.005);  // t = 0.01: frame 1
   ASSERT_EQ(rig.frames.events().size(), 1u);
@@ -216,6 +216,9 @@ TEST(BvhStreamSensor, AServerThatIsNotThereMakesTheSensorStale) {
 }
 
 TEST(BvhStreamSensor, RefusesAHostThatIsNotAnAddress) {
-  EXPECT_THAT([] { Rig rig("sensor.bvh_stream", {{"host", "mocap.local"}}); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("'host' must be an IPv4 address such as 127.0.0.1")));
+  EXPECT_THAT(
+      [] {
+        Rig rig("sensor.bvh_stream", {{"host", "mocap.local"}});
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("'host' must be an IPv4 address such as 127.0.0.1")));
 }

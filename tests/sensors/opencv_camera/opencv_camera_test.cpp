@@ -42,10 +42,13 @@ std::string write_video(const std::string& name, int frames, int red_off_from, c
 Config run_config(const std::string& camera_params, double duration_s, const std::string& calibration = "") {
   const std::string cal = calibration.empty() ? scene::calibration_path() : calibration;
   return parse_config(R"(plugins: {load: [opencv_camera, vision]}
-scheduler: {rate_hz: 100, clock: sim, duration_s: )" + std::to_string(duration_s) + R"(}
+scheduler: {rate_hz: 100, clock: sim, duration_s: )" +
+                          std::to_string(duration_s) + R"(}
 components:
-  - {name: camera, type: sensor.opencv_camera, params: {calibration: )" + cal + ", " + camera_params + R"(}}
-  - {name: vision, type: percept.vision, params: {calibration: )" + scene::calibration_path() + R"(}}
+  - {name: camera, type: sensor.opencv_camera, params: {calibration: )" +
+                          cal + ", " + camera_params + R"(}}
+  - {name: vision, type: percept.vision, params: {calibration: )" +
+                          scene::calibration_path() + R"(}}
 )",
                       "opencv_camera_test.yaml");
 }
@@ -128,15 +131,17 @@ TEST(OpenCvCamera, FramesOfTheWrongSizeAreRejectedWithACount) {
 
 TEST(OpenCvCamera, AFileThatCannotBeOpenedIsNamed) {
   const std::string missing = scene::temp("no_such_video.avi").string();
-  EXPECT_THAT(run_error(run_config("file: " + missing, 0.01)),
-              HasSubstr("sensor.opencv_camera 'camera': video file '" + missing + "' cannot be opened (it does not exist)"));
+  EXPECT_THAT(
+      run_error(run_config("file: " + missing, 0.01)),
+      HasSubstr("sensor.opencv_camera 'camera': video file '" + missing + "' cannot be opened (it does not exist)"));
   const std::string text = scene::temp("not_a_video.avi", "this is not a video\n").string();
   EXPECT_THAT(run_error(run_config("file: " + text, 0.01)),
               HasSubstr("video file '" + text + "' cannot be opened (not a video OpenCV can decode)"));
 }
 
 TEST(OpenCvCamera, ADeviceThatCannotBeOpenedIsNamed) {
-  EXPECT_THAT(run_error(run_config("device: 57", 0.01)), HasSubstr("sensor.opencv_camera 'camera': camera device 57 cannot be opened"));
+  EXPECT_THAT(run_error(run_config("device: 57", 0.01)),
+              HasSubstr("sensor.opencv_camera 'camera': camera device 57 cannot be opened"));
 }
 
 TEST(OpenCvCamera, ItNeedsEitherADeviceOrAFile) {
@@ -147,7 +152,9 @@ TEST(OpenCvCamera, ItNeedsEitherADeviceOrAFile) {
 TEST(OpenCvCamera, AMissingOrMalformedCalibrationIsNamed) {
   const std::string video = write_video("for_calibration.avi", 1, 99);
   const std::string missing = scene::temp("missing_calibration.yaml").string();
-  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, missing)), HasSubstr(missing + ": calibration file does not exist"));
+  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, missing)),
+              HasSubstr(missing + ": calibration file does not exist"));
   const std::string broken = scene::temp("broken_calibration.yaml", "%YAML:1.0\n---\nimage_width: 640\n").string();
-  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, broken)), HasSubstr(broken + ": calibration has no 'image_height'"));
+  EXPECT_THAT(run_error(run_config("file: " + video, 0.01, broken)),
+              HasSubstr(broken + ": calibration has no 'image_height'"));
 }

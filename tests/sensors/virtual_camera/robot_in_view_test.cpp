@@ -26,11 +26,13 @@ const std::string kLeo = kSource + "/configs/robots/leo/leo.urdf";
 Config leo_config(const std::string& camera_params, bool with_vision, const std::string& world_params = "") {
   std::string text = R"(plugins: {load: [virtual_world, virtual_camera, vision]}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 0.03}
-robot: {model: )" + kLeo + R"(}
+robot: {model: )" + kLeo +
+                     R"(}
 components:
-  - {name: world, type: world.virtual, params: {file: )" + kSource + "/configs/worlds/buttons.yaml" +
-                     world_params + R"(}}
-  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" + calibration_path() + camera_params + "}}\n";
+  - {name: world, type: world.virtual, params: {file: )" +
+                     kSource + "/configs/worlds/buttons.yaml" + world_params + R"(}}
+  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" +
+                     calibration_path() + camera_params + "}}\n";
   if (with_vision) {
     text += "  - {name: vision, type: percept.vision, params: {calibration: " + calibration_path() + "}}\n";
   }

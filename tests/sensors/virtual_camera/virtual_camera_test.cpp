@@ -23,11 +23,14 @@ const std::string kSource = SELFSIM_SOURCE_DIR;
 Config run_config(const std::string& camera_params, bool with_vision = true, bool with_world = true,
                   double duration_s = 0.09) {
   std::string text = R"(plugins: {load: [virtual_world, virtual_camera, vision]}
-scheduler: {rate_hz: 100, clock: sim, duration_s: )" + std::to_string(duration_s) + R"(}
-robot: {model: )" + kSource + R"(/configs/robots/leo/leo.urdf}
+scheduler: {rate_hz: 100, clock: sim, duration_s: )" +
+                     std::to_string(duration_s) + R"(}
+robot: {model: )" + kSource +
+                     R"(/configs/robots/leo/leo.urdf}
 components:
 )";
-  if (with_world) text += "  - {name: world, type: world.virtual, params: {file: " + kSource + "/configs/worlds/buttons.yaml}}\n";
+  if (with_world)
+    text += "  - {name: world, type: world.virtual, params: {file: " + kSource + "/configs/worlds/buttons.yaml}}\n";
   text += "  - {name: camera, type: sensor.virtual_camera, params: {calibration: " + calibration_path() +
           (camera_params.empty() ? "" : ", " + camera_params) + "}}\n";
   if (with_vision) {
@@ -139,13 +142,15 @@ TEST(VirtualCamera, WithoutItsWorldItSaysWhichWorldIsMissing) {
 }
 
 TEST(VirtualCamera, BadParametersAreNamed) {
-  EXPECT_THAT(run_error(run_config("occlusion: [1, 2, 3]")), HasSubstr("'occlusion' must be null or [x, y, width, height]"));
+  EXPECT_THAT(run_error(run_config("occlusion: [1, 2, 3]")),
+              HasSubstr("'occlusion' must be null or [x, y, width, height]"));
   EventLog log;
   const std::string missing = kSource + "/configs/cameras/no_such_camera.yaml";
   auto config = parse_config(R"(plugins: {load: [virtual_camera]}
 scheduler: {rate_hz: 100, clock: sim, duration_s: 0.01}
 components:
-  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" + missing + R"(}}
+  - {name: camera, type: sensor.virtual_camera, params: {calibration: )" +
+                                 missing + R"(}}
 )",
                              "bad.yaml");
   const std::string error = run_error(std::move(config));

@@ -64,9 +64,9 @@ TEST(FaceModel, HasTheFeaturePointsAFaceTrackerReportsAndSharesTheirNames) {
   FaceModel face(FaceOptions{}, 1);
   for (const std::string name :
        {"left_brow_inner", "left_brow_middle", "left_brow_outer", "right_brow_inner", "right_brow_middle",
-        "right_brow_outer", "left_eye_outer", "left_eye_inner", "right_eye_outer", "right_eye_inner",
-        "left_upper_lid", "left_lower_lid", "right_upper_lid", "right_lower_lid", "left_mouth_corner",
-        "right_mouth_corner", "upper_lip", "lower_lip", "nose_tip"}) {
+        "right_brow_outer", "left_eye_outer", "left_eye_inner", "right_eye_outer", "right_eye_inner", "left_upper_lid",
+        "left_lower_lid", "right_upper_lid", "right_lower_lid", "left_mouth_corner", "right_mouth_corner", "upper_lip",
+        "lower_lip", "nose_tip"}) {
     (void)index_of(face, name);
   }
   const auto a = face.frame(0.0, HeadInImage{{320, 240}, 1.0, 0.0}, "human");
@@ -83,8 +83,8 @@ TEST(FaceModel, ListsItsExpressionsInADocumentedOrderStartingWithNeutral) {
   const auto& names = FaceModel::expressions();
   ASSERT_FALSE(names.empty());
   EXPECT_EQ(names.front(), "neutral");
-  for (const std::string name : {"smile", "sad", "surprise", "anger", "disgust", "brows_up", "brows_down",
-                                 "mouth_open", "eyes_closed", "blink", "left_wink", "left_brow_up"}) {
+  for (const std::string name : {"smile", "sad", "surprise", "anger", "disgust", "brows_up", "brows_down", "mouth_open",
+                                 "eyes_closed", "blink", "left_wink", "left_brow_up"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
   FaceModel face(exact(), 1);
@@ -325,7 +325,7 @@ TEST(FaceModel, NaturalBlinksCloseTheLidsBrieflyEveryFewSeconds) {
       closed_since = -1.0;
     }
   }
-  EXPECT_GE(blinks, 8);   // about 15 a minute
+  EXPECT_GE(blinks, 8);  // about 15 a minute
   EXPECT_LE(blinks, 25);
   EXPECT_LT(longest, 0.15);
   EXPECT_GT(open_time, 55.0);  // the eyes are open almost all the time
@@ -390,15 +390,22 @@ TEST(FaceModel, RefusesBadInputWithASentence) {
   face.set_expression("smile", 1.0, 2.0, 0.5);
   EXPECT_THAT([&] { face.set_expression("sad", 1.0, 1.0, 0.5); },
               ::testing::ThrowsMessage<Error>(HasSubstr("earlier than the previous change at t = 2 s")));
-  EXPECT_THAT([&] { face.set_weights({{"neutral", 1.0}}, 3.0, 0.0); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("'neutral' is not a weight of set_weights")));
-  EXPECT_THAT([&] { (void)face.frame(3.0, HeadInImage{{0, 0}, 0.0, 0.0}, "human"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("head's scale must be more than 0")));
+  EXPECT_THAT(
+      [&] {
+        face.set_weights({{"neutral", 1.0}}, 3.0, 0.0);
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("'neutral' is not a weight of set_weights")));
+  EXPECT_THAT(
+      [&] {
+        (void)face.frame(3.0, HeadInImage{{0, 0}, 0.0, 0.0}, "human");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("head's scale must be more than 0")));
   EXPECT_THAT([&] { (void)face.frame(std::nan(""), HeadInImage{}, "human"); },
               ::testing::ThrowsMessage<Error>(HasSubstr("not finite")));
   FaceOptions bad;
   bad.face_width_px = 0.0;
-  EXPECT_THAT([&] { FaceModel f(bad, 1); }, ::testing::ThrowsMessage<Error>(HasSubstr("face_width_px must be more than 0")));
+  EXPECT_THAT([&] { FaceModel f(bad, 1); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("face_width_px must be more than 0")));
   bad = FaceOptions{};
   bad.point_noise_px = -1.0;
   EXPECT_THAT([&] { FaceModel f(bad, 1); }, ::testing::ThrowsMessage<Error>(HasSubstr("point_noise_px")));

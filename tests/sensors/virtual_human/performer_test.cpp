@@ -94,9 +94,7 @@ double depth_below(const Sample& s, const Eigen::Vector3d& top) {
 }
 
 // Where the fingers' pads are: 4 cm behind the fingertips, along the fingers.
-Eigen::Vector3d pads(const Sample& s) {
-  return s.hand.palm + s.hand.axes.col(0) * (BodyProportions{}.hand / 2 - 0.04);
-}
+Eigen::Vector3d pads(const Sample& s) { return s.hand.palm + s.hand.axes.col(0) * (BodyProportions{}.hand / 2 - 0.04); }
 
 std::vector<const Sample*> in_contact(const Recording& run) {
   std::vector<const Sample*> out;
@@ -152,7 +150,8 @@ TEST(Performer, HandIsStillInThePausesAndBellShapedInEachMove) {
     EXPECT_NEAR(run.samples[k].t, (run.samples[left].t + run.samples[right].t) / 2, 0.015)
         << "segment " << i << ": a minimum-jerk move peaks halfway";
     if (i + 1 < found.size()) {
-      const double dip = *std::min_element(v.begin() + static_cast<long>(k), v.begin() + static_cast<long>(found[i + 1]));
+      const double dip =
+          *std::min_element(v.begin() + static_cast<long>(k), v.begin() + static_cast<long>(found[i + 1]));
       EXPECT_LT(dip, 0.05 * std::min(peak, v[found[i + 1]])) << "between segments " << i << " and " << i + 1;
     }
   }
@@ -231,8 +230,7 @@ TEST(Performer, APressInTheAirStopsAboveNothing) {
     EXPECT_EQ(s->truth.object, "");
     for (const auto& [id, button] : buttons()) {
       // Not above any cap: the hand (9 cm wide) is clear of every button.
-      EXPECT_GT(Eigen::Vector2d(on.x() - button.top.x(), on.y() - button.top.y()).norm(), button.radius + 0.045)
-          << id;
+      EXPECT_GT(Eigen::Vector2d(on.x() - button.top.x(), on.y() - button.top.y()).norm(), button.radius + 0.045) << id;
       EXPECT_GT(s->truth.hand.z(), button.top.z() + 0.05) << id;
     }
   }
@@ -298,7 +296,8 @@ std::map<std::pair<int, int>, double> durations(const Recording& run) {
   return out;
 }
 
-constexpr const char* kTimedScenario = "repeat: 2\nsteps:\n  - press: red\n  - wave: 2\n  - point: blue\n  - press: green\n";
+constexpr const char* kTimedScenario =
+    "repeat: 2\nsteps:\n  - press: red\n  - wave: 2\n  - point: blue\n  - press: green\n";
 
 TEST(Performer, TheSameSeedPlaysTheSameRun) {
   Performer a = press_performer(kTimedScenario, 7), b = press_performer(kTimedScenario, 7);

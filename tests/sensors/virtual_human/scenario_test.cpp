@@ -223,7 +223,8 @@ TEST(Scenario, UnknownTopLevelKey) {
 }
 
 TEST(Scenario, AStepMustBeAMapping) {
-  EXPECT_THAT(refusal("steps:\n  - press\n"), HasSubstr("test.yaml:2:5: step 1 must be a mapping such as {press: blue}"));
+  EXPECT_THAT(refusal("steps:\n  - press\n"),
+              HasSubstr("test.yaml:2:5: step 1 must be a mapping such as {press: blue}"));
 }
 
 TEST(Scenario, ObjectNamesAreIdentifiers) {

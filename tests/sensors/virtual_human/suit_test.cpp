@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "body.hpp"
-#include "suit.hpp"
 #include "selfsim/util/error.hpp"
+#include "suit.hpp"
 
 using namespace selfsim;
 using namespace selfsim::virtual_human;
@@ -63,7 +63,7 @@ TEST(Suit, ReadingsAreNotTheTruth) {
     EXPECT_LE(std::abs(ch.offset), SuitOptions{}.offset_deg) << ch.name;
     EXPECT_LE(std::abs(ch.gain - 1.0), SuitOptions{}.gain_spread) << ch.name;
     EXPECT_LE(std::abs(ch.bend), SuitOptions{}.bend) << ch.name;
-    offset += std::abs(suit.distort(c, 0.0)) > 0.5;                             // degrees at a zero angle
+    offset += std::abs(suit.distort(c, 0.0)) > 0.5;  // degrees at a zero angle
     gain += std::abs((suit.distort(c, 10.0) - suit.distort(c, -10.0)) / 20.0 - 1.0) > 0.01;
     bent += std::abs(ch.bend) > 0.01;
   }
@@ -147,7 +147,7 @@ TEST(Suit, NoiseHasTheConfiguredStandardDeviation) {
   options.noise_deg = 0.5;
   options.noise_m = 0.002;
   Suit suit(channels, options, 11);
-  const std::size_t position = 0;                                    // hips.Xposition
+  const std::size_t position = 0;  // hips.Xposition
   const std::size_t rotation = *Body{BodyProportions{}}.channel("right_elbow.Xrotation");
   ASSERT_FALSE(suit.channels()[position].rotation);
   ASSERT_TRUE(suit.channels()[rotation].rotation);

@@ -77,8 +77,12 @@ TEST(ContextGenerator, FillsASimulationContextInWhichTheGoalIsEvaluated) {
     fitting.push_back(segment->name() + " on " + sim->get<ObjectRef>("target").id);
     // The goal, evaluated with the human's parameters: the human failed (blue is locked).
     auto goal = repertoire.condition(segment->goal());
-    if (segment->name() == "push_button") EXPECT_FALSE(goal->is_met(*sim, world));
-    if (segment->name() == "unlock_button") EXPECT_EQ(goal->label(*sim), "button_unlocked(red_lock)");
+    if (segment->name() == "push_button") {
+      EXPECT_FALSE(goal->is_met(*sim, world));
+    }
+    if (segment->name() == "unlock_button") {
+      EXPECT_EQ(goal->label(*sim), "button_unlocked(red_lock)");
+    }
   }
   EXPECT_EQ(fitting, (std::vector<std::string>{"push_button on blue", "unlock_button on red_lock"}));
   ContextScope untouched = tree.begin_root("untouched");

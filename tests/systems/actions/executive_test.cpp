@@ -70,7 +70,8 @@ TEST(Executive, AnUnmetPreconditionIsActivatedFirst) {
   const auto& report = f.run("button_on", {{"target", ref("blue")}});
   ASSERT_EQ(report.state, ActivationState::Succeeded) << report.message;
   EXPECT_THAT(f.world->motion_log(), ElementsAre("push red_lock", "push blue"));
-  EXPECT_THAT(report.trace, ::testing::Contains("push_button: precondition button_unlocked(blue) not met; activating it"));
+  EXPECT_THAT(report.trace,
+              ::testing::Contains("push_button: precondition button_unlocked(blue) not met; activating it"));
   EXPECT_EQ(report.motions_requested, 2u);
 }
 
@@ -105,9 +106,10 @@ TEST(Executive, AnUnknownPreconditionOrConditionIsNamed) {
 
 TEST(Executive, ACycleInPreconditionsIsAClearErrorNotARecursion) {
   // unlock_button now needs the button on: button_on(blue) needs itself.
-  Fixture f({ActionLibrary{"cyclic",
-                           {mini::button_on(), mini::button_unlocked()},
-                           {mini::push_button(), mini::unlock_button({Precondition{"button_on", {Binding::copy("target", "button")}}})}}});
+  Fixture f({ActionLibrary{
+      "cyclic",
+      {mini::button_on(), mini::button_unlocked()},
+      {mini::push_button(), mini::unlock_button({Precondition{"button_on", {Binding::copy("target", "button")}}})}}});
   const auto& report = f.run("button_on", {{"target", ref("blue")}});
   EXPECT_EQ(report.state, ActivationState::Failed);
   EXPECT_EQ(report.failure, FailureKind::Cycle);
@@ -120,15 +122,19 @@ TEST(Executive, ACycleInPreconditionsIsAClearErrorNotARecursion) {
 TEST(Executive, TheSameConditionWithOtherParametersIsNotACycle) {
   // A button whose lock is itself locked by a second lock... modelled as: blue needs green on.
   auto needs_green = std::make_shared<MotionSegment>(
-      ActionSegment::Spec{"push_button", "button_on",
-                          {Precondition{"button_on", {Binding::computed("target", "the button it depends on",
-                                                                        [](const Context& c, const WorldView&, std::string& why) -> std::optional<Value> {
-                                                                          auto t = c.get<ObjectRef>("target");
-                                                                          if (t.id == "blue") return Value{ObjectRef{"green"}};
-                                                                          why = t.id + " depends on nothing";
-                                                                          return std::nullopt;
-                                                                        })}}},
-                          {}, nullptr},
+      ActionSegment::Spec{"push_button",
+                          "button_on",
+                          {Precondition{"button_on",
+                                        {Binding::computed("target", "the button it depends on",
+                                                           [](const Context& c, const WorldView&,
+                                                              std::string& why) -> std::optional<Value> {
+                                                             auto t = c.get<ObjectRef>("target");
+                                                             if (t.id == "blue") return Value{ObjectRef{"green"}};
+                                                             why = t.id + " depends on nothing";
+                                                             return std::nullopt;
+                                                           })}}},
+                          {},
+                          nullptr},
       MotionSpec{.motion = "push"});
   auto plain_push = std::make_shared<MotionSegment>(ActionSegment::Spec{"push_plain", "button_on", {}, {}, nullptr},
                                                     MotionSpec{.motion = "push"});
@@ -174,17 +180,18 @@ TEST(Executive, AChildsOverrideNeverLeaksToItsParentOrASibling) {
   auto probed = std::make_shared<PredicateCondition>(
       Condition::Spec{"probed", {"target"}, {}, {Binding::related("target", "target", "lock_of")}},
       [](const Context& c, const WorldView&) { return c.contains("scratch"); });
-  Fixture f({ActionLibrary{"probes",
-                           {probed},
-                           {std::make_shared<ProbeSegment>("first", seen, false),
-                            std::make_shared<ProbeSegment>("second", seen, true)}}});
+  Fixture f({ActionLibrary{
+      "probes",
+      {probed},
+      {std::make_shared<ProbeSegment>("first", seen, false), std::make_shared<ProbeSegment>("second", seen, true)}}});
   ContextScope task = f.robot->begin_context("task");
   task->set("target", ref("blue"));
   const ActivationId id = f.executive.activate("probed", *task);
   const auto& report = f.executive.run_until_done(id, 20, [&] { f.world->tick(); });
   // Both siblings saw the condition's remapped target (the lock), and the second did not
   // see what the first wrote.
-  EXPECT_THAT(seen, ElementsAre("first sees target=red_lock scratch=unset", "second sees target=red_lock scratch=unset"));
+  EXPECT_THAT(seen,
+              ElementsAre("first sees target=red_lock scratch=unset", "second sees target=red_lock scratch=unset"));
   // The parent's values are intact, and the condition (evaluated in its own context) never saw scratch.
   EXPECT_EQ(task->get<ObjectRef>("target"), ref("blue"));
   EXPECT_FALSE(task->contains("scratch"));
@@ -198,8 +205,9 @@ TEST(Executive, AChildsOverrideNeverLeaksToItsParentOrASibling) {
 TEST(Executive, ASegmentThatCannotFinishNeverStarts) {
   Fixture f;
   const auto& report = f.run("button_on", {{"target", ref("red_lock")}});
-  EXPECT_EQ(report.message, "activation of button_on(red_lock) failed: push_button: cannot finish: red_lock is a lock, "
-                            "not a button");
+  EXPECT_EQ(report.message,
+            "activation of button_on(red_lock) failed: push_button: cannot finish: red_lock is a lock, "
+            "not a button");
   EXPECT_TRUE(f.world->requests().empty());  // its precondition was not even attempted
 }
 
@@ -211,7 +219,8 @@ TEST(Executive, ASegmentThatBecomesUnableToFinishWhileRunningFails) {
   ASSERT_THAT(f.world->motion_log(), ElementsAre("push blue"));
   f.world->remove("blue");
   const auto& report = f.executive.run_until_done(id, 10, [&] { f.world->tick(); });
-  EXPECT_EQ(report.message, "activation of button_on(blue) failed: push_button: cannot finish: blue is not in the world");
+  EXPECT_EQ(report.message,
+            "activation of button_on(blue) failed: push_button: cannot finish: blue is not in the world");
   EXPECT_EQ(f.world->status(1).reason, "cancelled");
 }
 
@@ -237,13 +246,16 @@ TEST(Executive, ACompoundActionNestsInsideACompoundAction) {
         return button->flag("lit");
       });
   auto ready_panel = std::make_shared<CompoundSegment>(
-      ActionSegment::Spec{"ready_panel", "panel_ready",
-                          {Precondition{"button_on", {Binding::related("target", "target", "lamp_of")}}}, {}, nullptr},
+      ActionSegment::Spec{"ready_panel",
+                          "panel_ready",
+                          {Precondition{"button_on", {Binding::related("target", "target", "lamp_of")}}},
+                          {},
+                          nullptr},
       Precondition{"button_on", {Binding::related("target", "target", "button_of")}});
   Fixture f({mini::library(), ActionLibrary{"panels", {panel_ready}, {ready_panel}}});
   f.world->add_button("lamp", {0.0, 0.3, 0.0});
-  f.world->add(WorldObject{"panel", "panel", {0, 0, 0},
-                           {{"button_of", Value{ref("blue")}}, {"lamp_of", Value{ref("lamp")}}}});
+  f.world->add(
+      WorldObject{"panel", "panel", {0, 0, 0}, {{"button_of", Value{ref("blue")}}, {"lamp_of", Value{ref("lamp")}}}});
   const auto& report = f.run("panel_ready", {{"target", ref("panel")}});
   ASSERT_EQ(report.state, ActivationState::Succeeded) << report.message;
   EXPECT_THAT(f.world->motion_log(), ElementsAre("push lamp", "push red_lock", "push blue"));
@@ -284,9 +296,9 @@ ActionLibrary chain(int n) {
         [c](const Context&, const WorldView& w) { return w.find(c) != nullptr && w.find(c)->flag("lit"); }));
     std::vector<Precondition> pre;
     if (i + 1 < n) pre.emplace_back("c" + std::to_string(i + 1));
-    lib.segments.push_back(std::make_shared<MotionSegment>(
-        ActionSegment::Spec{"s" + std::to_string(i), c, pre, {}, nullptr},
-        MotionSpec{.motion = "push", .target_key = "target_" + c}));
+    lib.segments.push_back(
+        std::make_shared<MotionSegment>(ActionSegment::Spec{"s" + std::to_string(i), c, pre, {}, nullptr},
+                                        MotionSpec{.motion = "push", .target_key = "target_" + c}));
   }
   return lib;
 }

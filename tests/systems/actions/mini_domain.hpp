@@ -37,16 +37,18 @@ inline std::shared_ptr<const Condition> button_unlocked() {
 
 inline std::shared_ptr<const ActionSegment> push_button(std::vector<Precondition> preconditions = {"button_unlocked"}) {
   return std::make_shared<MotionSegment>(
-      ActionSegment::Spec{"push_button", "button_on", std::move(preconditions), {},
-                          std::make_shared<NearestToHand>("button", 0.15)},
+      ActionSegment::Spec{
+          "push_button", "button_on", std::move(preconditions), {}, std::make_shared<NearestToHand>("button", 0.15)},
       MotionSpec{.motion = "push", .target_key = "target", .target_class = "button"});
 }
 
 inline std::shared_ptr<const ActionSegment> unlock_button(std::vector<Precondition> preconditions = {}) {
-  return std::make_shared<MotionSegment>(
-      ActionSegment::Spec{"unlock_button", "button_unlocked", std::move(preconditions), {},
-                          std::make_shared<NearestToHand>("lock", 0.15)},
-      MotionSpec{.motion = "push", .target_key = "target", .target_class = "lock"});
+  return std::make_shared<MotionSegment>(ActionSegment::Spec{"unlock_button",
+                                                             "button_unlocked",
+                                                             std::move(preconditions),
+                                                             {},
+                                                             std::make_shared<NearestToHand>("lock", 0.15)},
+                                         MotionSpec{.motion = "push", .target_key = "target", .target_class = "lock"});
 }
 
 inline ActionLibrary library() {

@@ -86,7 +86,8 @@ TEST(Repertoire, AConditionTriesItsOwnListFirstThenTheSegmentsWhoseGoalItIs) {
     return std::make_shared<MotionSegment>(ActionSegment::Spec{name, goal, {}, {}, nullptr},
                                            MotionSpec{.motion = "m", .target_key = ""});
   };
-  repertoire.add(ActionLibrary{"lib", {c}, {seg("first", "c"), seg("other", "d"), seg("listed", "d"), seg("second", "c")}});
+  repertoire.add(
+      ActionLibrary{"lib", {c}, {seg("first", "c"), seg("other", "d"), seg("listed", "d"), seg("second", "c")}});
   std::vector<std::string> names;
   for (const auto& s : repertoire.segments_for(*c)) names.push_back(s->name());
   EXPECT_THAT(names, ElementsAre("listed", "first", "second"));
@@ -100,7 +101,8 @@ TEST(Binding, ReadsEveryValueFromTheParentBeforeWritingAny) {
   ContextScope robot = tree.begin_root("robot");
   robot->set("target", ObjectRef{"door_1"});
   const BoundValues bound = resolve_bindings(
-      {Binding::copy("door", "target"), Binding::related("target", "target", "key_of"), Binding::fixed("speed", Value{0.5}),
+      {Binding::copy("door", "target"), Binding::related("target", "target", "key_of"),
+       Binding::fixed("speed", Value{0.5}),
        Binding::computed("twice", "twice the speed",
                          [](const Context& parent, const WorldView&, std::string&) -> std::optional<Value> {
                            return Value{parent.get_or<double>("speed", 1.0) * 2};

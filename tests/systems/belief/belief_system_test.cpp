@@ -87,11 +87,14 @@ TEST(MergeMetric, DistanceTypeAndIdHint) {
 
   PerceptCollection hinted = seen(0, "button", {0, 0, 0});
   hinted.id_hint = "b2";
-  Belief hb("b1", [] {
-    PerceptCollection c = seen(0, "button", {0, 0, 0});
-    c.id_hint = "b1";
-    return c;
-  }(), 4);
+  Belief hb(
+      "b1",
+      [] {
+        PerceptCollection c = seen(0, "button", {0, 0, 0});
+        c.id_hint = "b1";
+        return c;
+      }(),
+      4);
   EXPECT_EQ(IdHintMetric().cost(hb, hinted), kNoMerge);
   EXPECT_EQ(IdHintMetric().cost(b, hinted), 0.0);
 }
@@ -213,7 +216,8 @@ TEST(BeliefSystem, IsDeterministic) {
     std::vector<BeliefEvent> events;
     for (int tick = 0; tick < 20; ++tick) {
       std::vector<PerceptCollection> c;
-      for (int k = 0; k < 10; ++k) c.push_back(seen(0.05 * tick, k % 2 ? "button" : "block", {0.05 * k, 0.001 * tick, 0}));
+      for (int k = 0; k < 10; ++k)
+        c.push_back(seen(0.05 * tick, k % 2 ? "button" : "block", {0.05 * k, 0.001 * tick, 0}));
       system.update(c, 0.05 * tick, events);
     }
     return kinds(events);

@@ -39,8 +39,9 @@ TEST(GuardInputs, DegenerateHullIsAClearError) {
   EXPECT_THROW(guard.add_object({"flat", ConvexMesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}},
                                  Eigen::Isometry3d::Identity(), 0.01}),
                GuardError);
-  EXPECT_THROW(guard.add_object({"bad_box", robot::Box{Eigen::Vector3d(0.1, 0, 0.1)}, Eigen::Isometry3d::Identity(), 0}),
-               GuardError);
+  EXPECT_THROW(
+      guard.add_object({"bad_box", robot::Box{Eigen::Vector3d(0.1, 0, 0.1)}, Eigen::Isometry3d::Identity(), 0}),
+      GuardError);
 }
 
 TEST(GuardInputs, ConvexHullOfACube) {
@@ -51,7 +52,8 @@ TEST(GuardInputs, ConvexHullOfACube) {
   EXPECT_EQ(hull.vertices.size(), 8u);
   EXPECT_EQ(hull.faces.size(), 6u);
   for (const auto& f : hull.faces) {
-    const Eigen::Vector3d n = (hull.vertices[f[1]] - hull.vertices[f[0]]).cross(hull.vertices[f[2]] - hull.vertices[f[0]]);
+    const Eigen::Vector3d n =
+        (hull.vertices[f[1]] - hull.vertices[f[0]]).cross(hull.vertices[f[2]] - hull.vertices[f[0]]);
     EXPECT_GT(n.dot(hull.vertices[f[0]] - Eigen::Vector3d::Constant(0.5)), 0.0);  // outward
   }
 }
@@ -70,8 +72,9 @@ TEST(GuardInputs, PoseCsvWrongRowLength) {
 }
 
 TEST(GuardInputs, PoseCsvOtherErrors) {
-  EXPECT_NE(error_of([] { (void)read_pose_csv(guard_test::data("not_a_number.csv"), leo()); }).find("'abc' is not a number"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([] { (void)read_pose_csv(guard_test::data("not_a_number.csv"), leo()); }).find("'abc' is not a number"),
+      std::string::npos);
   EXPECT_NE(error_of([] { (void)parse_pose_csv("right_index_distal\n0\n", "m.csv", leo()); }).find("mimic"),
             std::string::npos);
   EXPECT_NE(error_of([] { (void)parse_pose_csv("right_fingertip_joint\n0\n", "f.csv", leo()); }).find("fixed"),
@@ -106,8 +109,8 @@ TEST(GuardInputs, SrdfDisableCollisions) {
   EXPECT_TRUE(srdf.contains("right_middle_finger", "right_index_finger"));
   EXPECT_EQ(srdf.reason("right_middle_finger", "right_index_finger_distal"), "srdf:Default");
   EXPECT_FALSE(srdf.contains("commented", "out"));
-  const std::string msg =
-      error_of([] { (void)parse_srdf_disabled_collisions("<robot>\n<disable_collisions link1=\"a\"/>\n</robot>", "x.srdf"); });
+  const std::string msg = error_of(
+      [] { (void)parse_srdf_disabled_collisions("<robot>\n<disable_collisions link1=\"a\"/>\n</robot>", "x.srdf"); });
   EXPECT_NE(msg.find("x.srdf:2"), std::string::npos) << msg;
   AllowedCollisions bad;
   bad.add("torso", "right_hnd", "config");

@@ -18,9 +18,7 @@ Eigen::VectorXd leo_pose(const std::map<std::string, double, std::less<>>& posit
   return leo().configuration(positions);
 }
 
-std::pair<std::string, std::string> sorted(const Verdict& v) {
-  return std::minmax(v.body_a, v.body_b);
-}
+std::pair<std::string, std::string> sorted(const Verdict& v) { return std::minmax(v.body_a, v.body_b); }
 
 }  // namespace
 
@@ -62,7 +60,8 @@ TEST(GuardLeo, RightHandIntoTorsoNamesThem) {
   bool hand = false;
   for (const auto& c : guard.contacts(q, guard.options().margin)) {
     const auto& b = guard.bodies();
-    hand |= std::minmax(b[c.body_a].name, b[c.body_b].name) == std::minmax(std::string("right_hand"), std::string("torso"));
+    hand |=
+        std::minmax(b[c.body_a].name, b[c.body_b].name) == std::minmax(std::string("right_hand"), std::string("torso"));
   }
   EXPECT_TRUE(hand);
   EXPECT_EQ(v.str(), "self_collision " + v.body_a + " " + v.body_b);
@@ -162,7 +161,8 @@ TEST(GuardLeo, ClampPolicyClampsLimitsButNeverCollisions) {
 TEST(GuardLeo, WorldObjectsAndDeliberateContact) {
   CollisionGuard guard(leo(), guard_test::leo_allowed());
   // The right index fingertip, reaching over the table.
-  const Eigen::VectorXd reach = leo_pose({{"torso_pitch", 0.2}, {"right_shoulder_pitch", 0.4354}, {"right_elbow", 0.6}});
+  const Eigen::VectorXd reach =
+      leo_pose({{"torso_pitch", 0.2}, {"right_shoulder_pitch", 0.4354}, {"right_elbow", 0.6}});
   const Eigen::Vector3d tip = leo().link_pose(reach, "right_fingertip").translation();
   WorldObject button{"button", robot::Cylinder{0.02, 0.01},
                      Eigen::Isometry3d(Eigen::Translation3d(tip.x(), tip.y(), tip.z() - 0.004)), 0.005};

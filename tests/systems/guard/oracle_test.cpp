@@ -51,8 +51,8 @@ TEST(GuardOracle, PenetrationDepthIsExact) {
 
 TEST(GuardOracle, MarginIsHonouredExactly) {
   CollisionGuard guard(oracle(), AllowedCollisions{}, margin(0.01));
-  EXPECT_TRUE(guard.check_pose(pose(0.1601)).ok());     // gap 10.1 mm
-  EXPECT_FALSE(guard.check_pose(pose(0.1599)).ok());    // gap 9.9 mm
+  EXPECT_TRUE(guard.check_pose(pose(0.1601)).ok());       // gap 10.1 mm
+  EXPECT_FALSE(guard.check_pose(pose(0.1599)).ok());      // gap 9.9 mm
   EXPECT_TRUE(guard.check_pose(pose(0.1599), 0.0).ok());  // true contact only
   // No hidden inflation: at margin 0 a gap of 0.1 mm is free.
   CollisionGuard exact(oracle(), AllowedCollisions{}, margin(0.0));
@@ -96,8 +96,8 @@ TEST(GuardOracle, MotionCatchesFastSwingThroughObstacle) {
   options.world_margin = 0.01;
   CollisionGuard guard(oracle(), AllowedCollisions{}, options);
   // An obstacle at (0, 0.5, 1): the arm's sphere passes through it at swing = pi / 2.
-  guard.add_object({"obstacle", robot::Box{Eigen::Vector3d::Constant(0.1)},
-                    Eigen::Isometry3d(Eigen::Translation3d(0, 0.5, 1)), -1});
+  guard.add_object(
+      {"obstacle", robot::Box{Eigen::Vector3d::Constant(0.1)}, Eigen::Isometry3d(Eigen::Translation3d(0, 0.5, 1)), -1});
   const Eigen::VectorXd q0 = pose(0.5, 0.0), q1 = pose(0.5, 3.1);
   EXPECT_TRUE(guard.check_pose(q0).ok());
   EXPECT_TRUE(guard.check_pose(q1).ok());
@@ -110,8 +110,8 @@ TEST(GuardOracle, MotionCatchesFastSwingThroughObstacle) {
   // The same swing in one command (velocity checks off: a single fast tick).
   options.check_velocity = false;
   CollisionGuard stream(oracle(), AllowedCollisions{}, options);
-  stream.add_object({"obstacle", robot::Box{Eigen::Vector3d::Constant(0.1)},
-                     Eigen::Isometry3d(Eigen::Translation3d(0, 0.5, 1)), -1});
+  stream.add_object(
+      {"obstacle", robot::Box{Eigen::Vector3d::Constant(0.1)}, Eigen::Isometry3d(Eigen::Translation3d(0, 0.5, 1)), -1});
   ASSERT_TRUE(stream.start(q0).ok());
   const GuardDecision d = stream.submit(q1, 0.01);
   EXPECT_FALSE(d.approved());

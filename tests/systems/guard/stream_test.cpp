@@ -65,7 +65,8 @@ TEST(GuardStream, NeverMissesWhatAFreshCheckFinds) {
     const GuardDecision d = stream.submit(target, dt);
     const Verdict pose = fresh.check_pose(target);
     if (!pose.ok()) {
-      EXPECT_FALSE(d.approved()) << "tick " << t << ": the stream approved a pose a fresh check rejects: " << pose.str();
+      EXPECT_FALSE(d.approved()) << "tick " << t
+                                 << ": the stream approved a pose a fresh check rejects: " << pose.str();
     }
     if (d.approved()) {
       ++approved;
@@ -126,8 +127,8 @@ void expect_sound(CollisionGuard& fresh, const Eigen::VectorXd& prev, const Eige
                   const GuardDecision& d, int tick) {
   const Verdict pose = fresh.check_pose(target);
   if (!pose.ok()) {
-    EXPECT_FALSE(d.approved()) << "tick " << tick << ": the stream approved a pose a fresh check rejects: "
-                               << pose.str();
+    EXPECT_FALSE(d.approved()) << "tick " << tick
+                               << ": the stream approved a pose a fresh check rejects: " << pose.str();
   }
   if (d.approved()) {
     EXPECT_TRUE(fresh.check_motion(prev, target).ok()) << "tick " << tick;

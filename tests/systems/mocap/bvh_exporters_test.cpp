@@ -27,7 +27,9 @@ using namespace selfsim::mocap;
 
 namespace {
 
-std::string data_file(const std::string& name) { return std::string(SELFSIM_SOURCE_DIR) + "/tests/systems/mocap/data/" + name; }
+std::string data_file(const std::string& name) {
+  return std::string(SELFSIM_SOURCE_DIR) + "/tests/systems/mocap/data/" + name;
+}
 
 std::vector<std::string> joint_names(const BvhClip& clip) {
   std::vector<std::string> names;
@@ -69,10 +71,17 @@ Eigen::Matrix3d listed_rotation(const BvhJoint& j, std::span<const double> frame
   for (std::size_t k = 0; k < j.channels.size(); ++k) {
     const double radians = frame[j.first_channel + k] * M_PI / 180.0;
     switch (j.channels[k]) {
-      case BvhChannel::Xrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix(); break;
-      case BvhChannel::Yrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix(); break;
-      case BvhChannel::Zrotation: r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix(); break;
-      default: break;
+      case BvhChannel::Xrotation:
+        r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        break;
+      case BvhChannel::Yrotation:
+        r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        break;
+      case BvhChannel::Zrotation:
+        r = r * Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        break;
+      default:
+        break;
     }
   }
   return r;
@@ -109,8 +118,8 @@ std::size_t expect_mirrored_limbs(const BvhClip& clip, std::size_t frame) {
     const Eigen::Vector3d branch = global[common_ancestor(clip, l, r)].translation();
     const Eigen::Vector3d left = global[l].translation() - branch;
     const Eigen::Vector3d right = global[r].translation() - branch;
-    EXPECT_TRUE(left.isApprox(mirror * right, 1e-9)) << clip.joints()[l].name << " at " << left.transpose() << ", "
-                                                     << twin << " at " << right.transpose();
+    EXPECT_TRUE(left.isApprox(mirror * right, 1e-9))
+        << clip.joints()[l].name << " at " << left.transpose() << ", " << twin << " at " << right.transpose();
     EXPECT_GE(left.x(), 0.0) << clip.joints()[l].name << " should be on the +x side";
     EXPECT_EQ(clip.joints()[l].end_site.has_value(), clip.joints()[r].end_site.has_value()) << twin;
     if (clip.joints()[l].end_site && clip.joints()[r].end_site) {
@@ -136,7 +145,8 @@ void expect_children_at_parent_times_offset(const BvhClip& clip, std::size_t fra
   }
 }
 
-void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance, const std::string& what) {
+void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance,
+                 const std::string& what) {
   EXPECT_LE((actual - expected).cwiseAbs().maxCoeff(), tolerance)
       << what << ": " << actual.transpose() << ", expected " << expected.transpose();
 }
@@ -162,28 +172,28 @@ CommandResult run(const std::string& command) {
 }
 
 const std::vector<std::string> kCmuJoints = {
-    "Hips",         "LHipJoint",   "LeftUpLeg",     "LeftLeg",      "LeftFoot",     "LeftToeBase", "RHipJoint",
-    "RightUpLeg",   "RightLeg",    "RightFoot",     "RightToeBase", "LowerBack",    "Spine",       "Spine1",
-    "Neck",         "Neck1",       "Head",          "LeftShoulder", "LeftArm",      "LeftForeArm", "LeftHand",
-    "RightShoulder", "RightArm",   "RightForeArm",  "RightHand"};
+    "Hips",          "LHipJoint", "LeftUpLeg",    "LeftLeg",      "LeftFoot",  "LeftToeBase", "RHipJoint",
+    "RightUpLeg",    "RightLeg",  "RightFoot",    "RightToeBase", "LowerBack", "Spine",       "Spine1",
+    "Neck",          "Neck1",     "Head",         "LeftShoulder", "LeftArm",   "LeftForeArm", "LeftHand",
+    "RightShoulder", "RightArm",  "RightForeArm", "RightHand"};
 
 const std::vector<std::string> kMixamoJoints = {
-    "mixamorig:Hips",        "mixamorig:Spine",         "mixamorig:Spine1",       "mixamorig:Spine2",
-    "mixamorig:Neck",        "mixamorig:Head",          "mixamorig:HeadTop_End",  "mixamorig:LeftShoulder",
-    "mixamorig:LeftArm",     "mixamorig:LeftForeArm",   "mixamorig:LeftHand",     "mixamorig:RightShoulder",
-    "mixamorig:RightArm",    "mixamorig:RightForeArm",  "mixamorig:RightHand",    "mixamorig:RightUpLeg",
-    "mixamorig:RightLeg",    "mixamorig:RightFoot",     "mixamorig:RightToeBase", "mixamorig:LeftUpLeg",
-    "mixamorig:LeftLeg",     "mixamorig:LeftFoot",      "mixamorig:LeftToeBase"};
+    "mixamorig:Hips",     "mixamorig:Spine",        "mixamorig:Spine1",       "mixamorig:Spine2",
+    "mixamorig:Neck",     "mixamorig:Head",         "mixamorig:HeadTop_End",  "mixamorig:LeftShoulder",
+    "mixamorig:LeftArm",  "mixamorig:LeftForeArm",  "mixamorig:LeftHand",     "mixamorig:RightShoulder",
+    "mixamorig:RightArm", "mixamorig:RightForeArm", "mixamorig:RightHand",    "mixamorig:RightUpLeg",
+    "mixamorig:RightLeg", "mixamorig:RightFoot",    "mixamorig:RightToeBase", "mixamorig:LeftUpLeg",
+    "mixamorig:LeftLeg",  "mixamorig:LeftFoot",     "mixamorig:LeftToeBase"};
 
 const std::vector<std::string> kAxisNeuronJoints = {
-    "Hips",     "RightUpLeg",   "RightLeg",  "RightFoot",     "LeftUpLeg", "LeftLeg",     "LeftFoot",
-    "Spine",    "Spine1",       "Spine2",    "Spine3",        "Neck",      "Head",        "RightShoulder",
-    "RightArm", "RightForeArm", "RightHand", "LeftShoulder",  "LeftArm",   "LeftForeArm", "LeftHand"};
+    "Hips",     "RightUpLeg",   "RightLeg",  "RightFoot",    "LeftUpLeg", "LeftLeg",     "LeftFoot",
+    "Spine",    "Spine1",       "Spine2",    "Spine3",       "Neck",      "Head",        "RightShoulder",
+    "RightArm", "RightForeArm", "RightHand", "LeftShoulder", "LeftArm",   "LeftForeArm", "LeftHand"};
 
-const std::vector<std::string> kBlenderJoints = {
-    "spine",       "spine.001", "spine.002", "spine.003",   "spine.004",   "spine.005", "shoulder.L",
-    "upper_arm.L", "forearm.L", "hand.L",    "shoulder.R",  "upper_arm.R", "forearm.R", "hand.R",
-    "thigh.L",     "shin.L",    "foot.L",    "thigh.R",     "shin.R",      "foot.R"};
+const std::vector<std::string> kBlenderJoints = {"spine",      "spine.001",   "spine.002",   "spine.003", "spine.004",
+                                                 "spine.005",  "shoulder.L",  "upper_arm.L", "forearm.L", "hand.L",
+                                                 "shoulder.R", "upper_arm.R", "forearm.R",   "hand.R",    "thigh.L",
+                                                 "shin.L",     "foot.L",      "thigh.R",     "shin.R",    "foot.R"};
 
 }  // namespace
 
@@ -263,7 +273,7 @@ TEST(BvhMixamoStyle, ReadsNamespacedJointsAndTheirChannels) {
       EXPECT_EQ(j.channels, zxy) << j.name;
     }
   }
-  EXPECT_EQ(clip.joints()[0].offset, Eigen::Vector3d::Zero());  // written "0.00 0.00 0.00"
+  EXPECT_EQ(clip.joints()[0].offset, Eigen::Vector3d::Zero());                // written "0.00 0.00 0.00"
   EXPECT_EQ(clip.joints()[1].offset, Eigen::Vector3d(0.0, 9.9566, -0.7912));  // tab-separated
   EXPECT_EQ(clip.joints()[joint(clip, "mixamorig:HeadTop_End")].end_site, Eigen::Vector3d::Zero());
   EXPECT_EQ(clip.channel_count(), 6u + 22u * 3u);
@@ -414,9 +424,9 @@ TEST(BvhBlenderStyle, RestFramePlacesEveryBoneAtItsRestHead) {
   const BvhClip clip = BvhClip::load(data_file("blender_style.bvh"));
   const auto global = clip.global_transforms(0);
   const std::vector<std::pair<std::string, Eigen::Vector3d>> heads = {
-      {"spine", {0.0, 0.02481, 0.98214}},        {"spine.005", {0.0, -0.00723, 1.60029}},
+      {"spine", {0.0, 0.02481, 0.98214}},           {"spine.005", {0.0, -0.00723, 1.60029}},
       {"upper_arm.L", {0.18124, 0.02102, 1.43421}}, {"hand.L", {0.72418, 0.01493, 1.43421}},
-      {"thigh.R", {-0.09824, 0.02309, 0.94213}},  {"foot.R", {-0.09824, 0.03152, 0.08417}}};
+      {"thigh.R", {-0.09824, 0.02309, 0.94213}},    {"foot.R", {-0.09824, 0.03152, 0.08417}}};
   for (const auto& [name, head] : heads) expect_near(global[joint(clip, name)].translation(), head, 1e-5, name);
   const double scale = units_to_metres("m");
   const auto [lo, hi] = clip.root_path_bounds();
@@ -459,7 +469,8 @@ TEST_P(BvhInfoOnExporterFiles, JsonMatchesTheParsedClip) {
     EXPECT_EQ(entry["parent"], joint.parent ? nlohmann::json(clip.joints()[*joint.parent].name) : nlohmann::json());
     EXPECT_EQ(entry["rotation_order"], joint.rotation_order()) << joint.name;
     ASSERT_EQ(entry["channels"].size(), joint.channels.size()) << joint.name;
-    for (std::size_t k = 0; k < joint.channels.size(); ++k) EXPECT_EQ(entry["channels"][k], to_string(joint.channels[k]));
+    for (std::size_t k = 0; k < joint.channels.size(); ++k)
+      EXPECT_EQ(entry["channels"][k], to_string(joint.channels[k]));
     EXPECT_EQ(entry["offset"], nlohmann::json::array({joint.offset.x(), joint.offset.y(), joint.offset.z()}));
     EXPECT_EQ(entry.contains("end_site"), joint.end_site.has_value()) << joint.name;
   }
@@ -490,7 +501,8 @@ INSTANTIATE_TEST_SUITE_P(Exporters, BvhInfoOnExporterFiles,
 TEST(BvhOtherSpellings, JointNamesWithSpaces) {
   // 3ds Max's Biped and hand-named rigs put spaces in joint names.
   const char* text =
-      "HIERARCHY\nROOT Bip01\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "HIERARCHY\nROOT Bip01\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n"
       "\tJOINT Bip01 L Thigh\n\t{\n\t\tOFFSET 8.5 -3 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
       "\t\tJOINT Bip01 L Calf{\n\t\t\tOFFSET 0 -40 0\n\t\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
       "\t\t\tEnd Site\n\t\t\t{\n\t\t\t\tOFFSET 0 -42 0\n\t\t\t}\n\t\t}\n\t}\n}\n"
@@ -507,13 +519,15 @@ TEST(BvhOtherSpellings, NumbersAndHeaderSpacing) {
   // Leading and trailing decimal points, an explicit plus, upper-case exponents, and tabs
   // after "Frames:" and "Frame Time:".
   const char* text =
-      "HIERARCHY\nROOT Hips\n{\n  OFFSET .5 -0 +1.\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n}\n"
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET .5 -0 +1.\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n}\n"
       "MOTION\nFrames:\t2\nFrame Time:\t.0083333\n"
       "+2.5 -.25 5. 1.5E-03 -0 1e+02\n\t1 2 3 4 5 6\t\n";
   const BvhClip clip = BvhClip::parse(text, "numbers.bvh");
   EXPECT_EQ(clip.joints()[0].offset, Eigen::Vector3d(0.5, 0.0, 1.0));
   EXPECT_DOUBLE_EQ(clip.frame_time(), 0.0083333);
-  EXPECT_THAT(std::vector<double>(clip.frame(0).begin(), clip.frame(0).end()), ElementsAre(2.5, -0.25, 5.0, 1.5e-3, 0.0, 100.0));
+  EXPECT_THAT(std::vector<double>(clip.frame(0).begin(), clip.frame(0).end()),
+              ElementsAre(2.5, -0.25, 5.0, 1.5e-3, 0.0, 100.0));
   EXPECT_EQ(clip.frame_count(), 2u);
 }
 
@@ -522,10 +536,12 @@ TEST(BvhOtherSpellings, RootWithoutChannels) {
   // no channels.
   const char* text =
       "HIERARCHY\nROOT __0\n{\n\tOFFSET 0.0 0.0 0.0\n\tCHANNELS 0\n"
-      "\tJOINT body\n\t{\n\t\tOFFSET 0.000000 0.000000 1.000000\n\t\tCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation\n"
+      "\tJOINT body\n\t{\n\t\tOFFSET 0.000000 0.000000 1.000000\n\t\tCHANNELS 6 Xposition Yposition Zposition "
+      "Xrotation Yrotation Zrotation\n"
       "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0.000000 0.000000 0.500000\n\t\t}\n\t}\n"
       "\tJOINT prop\n\t{\n\t\tOFFSET 1.000000 0.000000 0.000000\n\t\tCHANNELS 3 Xrotation Yrotation Zrotation\n\t}\n}\n"
-      "MOTION\nFrames: 1\nFrame Time: 0.041667\n0.000000 0.000000 1.000000 0.000000 0.000000 90.000000 0.000000 0.000000 0.000000 \n";
+      "MOTION\nFrames: 1\nFrame Time: 0.041667\n0.000000 0.000000 1.000000 0.000000 0.000000 90.000000 0.000000 "
+      "0.000000 0.000000 \n";
   const BvhClip clip = BvhClip::parse(text, "two_bones.bvh");
   ASSERT_EQ(clip.joints().size(), 3u);
   EXPECT_TRUE(clip.joints()[0].channels.empty());

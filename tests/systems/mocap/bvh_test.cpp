@@ -150,16 +150,23 @@ TEST(Bvh, HeaderThenStreamedFrames) {
   EXPECT_EQ(clip.frame_count(), 0u);
   clip.add_frame(clip.parse_frame("1 2 3 4 5 6 7 8 9", {"stream", 20, 1}));
   EXPECT_EQ(clip.frame_count(), 1u);
-  EXPECT_THAT([&] { (void)clip.parse_frame("1 2 3", {"stream", 21, 1}); },
-              ::testing::ThrowsMessage<BvhError>(HasSubstr("stream:21:1: a frame has 3 values, but the hierarchy declares 9")));
-  EXPECT_THAT([&] { (void)clip.parse_frame("1 2 3 4 nan 6 7 8 9", {"stream", 22, 1}); },
-              ::testing::ThrowsMessage<BvhError>(HasSubstr("frame value 'nan' is not a finite number")));
+  EXPECT_THAT(
+      [&] {
+        (void)clip.parse_frame("1 2 3", {"stream", 21, 1});
+      },
+      ::testing::ThrowsMessage<BvhError>(HasSubstr("stream:21:1: a frame has 3 values, but the hierarchy declares 9")));
+  EXPECT_THAT(
+      [&] {
+        (void)clip.parse_frame("1 2 3 4 nan 6 7 8 9", {"stream", 22, 1});
+      },
+      ::testing::ThrowsMessage<BvhError>(HasSubstr("frame value 'nan' is not a finite number")));
 }
 
 TEST(BvhErrors, WrongChannelCountNamesTheLine) {
-  EXPECT_THAT(error_of(replace(kArm, "CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 4 Zrotation Xrotation Yrotation")),
-              HasSubstr("take.bvh:10:5: joint 'Shoulder' declares 4 channels, but 'End' is not a channel name "
-                        "(the channel list is shorter than its count)"));
+  EXPECT_THAT(
+      error_of(replace(kArm, "CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 4 Zrotation Xrotation Yrotation")),
+      HasSubstr("take.bvh:10:5: joint 'Shoulder' declares 4 channels, but 'End' is not a channel name "
+                "(the channel list is shorter than its count)"));
   EXPECT_THAT(error_of(replace(kArm, "CHANNELS 3 Zrotation", "CHANNELS 2 Zrotation")),
               HasSubstr("take.bvh:9:36: joint 'Shoulder' declares 2 channels but lists more"));
 }

@@ -17,9 +17,9 @@
 namespace selfsim::motor_system {
 namespace {
 
+using test_support::thrown_message;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-using test_support::thrown_message;
 
 // An affine map from parameters to a configuration: q = a + B p.
 struct Affine {
@@ -106,7 +106,8 @@ TEST(BlendedPose, ReproducesAnAffineConfigurationExactly) {
 }
 
 TEST(BlendedPose, OneParameterWithTwoExamplesIsTheStraightLine) {
-  const BlendedPose blend("style", {{"sadness", 0.0, 1.0}}, {{vec({0.0}), vec({0.0, 1.0})}, {vec({1.0}), vec({2.0, -1.0})}});
+  const BlendedPose blend("style", {{"sadness", 0.0, 1.0}},
+                          {{vec({0.0}), vec({0.0, 1.0})}, {vec({1.0}), vec({2.0, -1.0})}});
   Eigen::VectorXd q(2);
   blend.evaluate(vec({0.25}), q);
   EXPECT_NEAR(q[0], 0.5, 1e-12);
@@ -129,10 +130,12 @@ TEST(BlendedPose, CheckRefusesOutOfRangeAndNanWithASentence) {
   EXPECT_THAT(blend.check(vec({0.30, 0.10})),
               AllOf(HasSubstr("push_press"), HasSubstr("parameter y = 0.1"), HasSubstr("outside [-0.3, -0.04]")));
   EXPECT_THAT(blend.check(vec({0.30, -0.3000001})), HasSubstr("parameter y"));
-  EXPECT_THAT(blend.check(vec({std::nan(""), -0.10})), AllOf(HasSubstr("parameter x = nan"), HasSubstr("[0.22, 0.36]")));
+  EXPECT_THAT(blend.check(vec({std::nan(""), -0.10})),
+              AllOf(HasSubstr("parameter x = nan"), HasSubstr("[0.22, 0.36]")));
   EXPECT_THAT(blend.check(vec({0.30, std::numeric_limits<double>::infinity()})),
               AllOf(HasSubstr("parameter y = inf"), HasSubstr("[-0.3, -0.04]")));
-  EXPECT_THAT(blend.check(vec({0.30})), AllOf(HasSubstr("push_press"), HasSubstr("1 parameter values given, it takes 2")));
+  EXPECT_THAT(blend.check(vec({0.30})),
+              AllOf(HasSubstr("push_press"), HasSubstr("1 parameter values given, it takes 2")));
 }
 
 TEST(BlendedPose, RefusesDuplicatedExamples) {
@@ -145,14 +148,15 @@ TEST(BlendedPose, RefusesDuplicatedExamples) {
 TEST(BlendedPose, RefusesTooFewExamples) {
   EXPECT_THAT(thrown_message<MotorError>([] { BlendedPose("push_press", push_ranges(), {}); }),
               AllOf(HasSubstr("push_press"), HasSubstr("no examples")));
-  EXPECT_THAT(thrown_message<MotorError>([] {
-                BlendedPose("push_press", push_ranges(),
-                            {{vec({0.22, -0.30}), vec({0.0})}, {vec({0.36, -0.04}), vec({1.0})}});
-              }),
-              AllOf(HasSubstr("push_press"), HasSubstr("has 2 examples"), HasSubstr("2 parameters need at least 3")));
   EXPECT_THAT(
-      thrown_message<MotorError>([] { BlendedPose("style", {{"sadness", 0.0, 1.0}}, {{vec({0.5}), vec({1.0})}}); }),
-      HasSubstr("1 parameters need at least 2"));
+      thrown_message<MotorError>([] {
+        BlendedPose("push_press", push_ranges(), {{vec({0.22, -0.30}), vec({0.0})}, {vec({0.36, -0.04}), vec({1.0})}});
+      }),
+      AllOf(HasSubstr("push_press"), HasSubstr("has 2 examples"), HasSubstr("2 parameters need at least 3")));
+  EXPECT_THAT(thrown_message<MotorError>([] {
+                BlendedPose("style", {{"sadness", 0.0, 1.0}}, {{vec({0.5}), vec({1.0})}});
+              }),
+              HasSubstr("1 parameters need at least 2"));
 }
 
 TEST(BlendedPose, RefusesCollinearExamplesForTwoParameters) {
@@ -168,29 +172,35 @@ TEST(BlendedPose, RefusesCollinearExamplesForTwoParameters) {
 
 TEST(BlendedPose, RefusesAnEmptyRangeAndNoParameters) {
   EXPECT_THAT(thrown_message<MotorError>([] {
-                BlendedPose("push_press", {{"x", 0.3, 0.3}, {"y", -0.3, -0.04}},
-                            {{vec({0.3, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0})}, {vec({0.3, -0.04}), vec({2.0})}});
+                BlendedPose(
+                    "push_press", {{"x", 0.3, 0.3}, {"y", -0.3, -0.04}},
+                    {{vec({0.3, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0})}, {vec({0.3, -0.04}), vec({2.0})}});
               }),
               AllOf(HasSubstr("push_press"), HasSubstr("parameter 'x' is empty")));
-  EXPECT_THAT(
-      thrown_message<MotorError>([] { BlendedPose("style", {{"sadness", 1.0, 0.0}}, {{vec({0.5}), vec({1.0})}}); }),
-      HasSubstr("parameter 'sadness' is empty"));
-  EXPECT_THAT(thrown_message<MotorError>([] { BlendedPose("style", {}, {{vec({}), vec({1.0})}}); }),
+  EXPECT_THAT(thrown_message<MotorError>([] {
+                BlendedPose("style", {{"sadness", 1.0, 0.0}}, {{vec({0.5}), vec({1.0})}});
+              }),
+              HasSubstr("parameter 'sadness' is empty"));
+  EXPECT_THAT(thrown_message<MotorError>([] {
+                BlendedPose("style", {}, {{vec({}), vec({1.0})}});
+              }),
               AllOf(HasSubstr("style"), HasSubstr("declares no parameters")));
 }
 
 TEST(BlendedPose, RefusesExamplesOfTheWrongShape) {
   EXPECT_THAT(thrown_message<MotorError>([] {
-                BlendedPose("push_press", push_ranges(),
-                            {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3}), vec({1.0})}, {vec({0.36, -0.04}), vec({2.0})}});
+                BlendedPose(
+                    "push_press", push_ranges(),
+                    {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3}), vec({1.0})}, {vec({0.36, -0.04}), vec({2.0})}});
               }),
               AllOf(HasSubstr("push_press"), HasSubstr("example 2 gives 1 parameter values, the pose has 2")));
-  EXPECT_THAT(thrown_message<MotorError>([] {
-                BlendedPose("push_press", push_ranges(),
-                            {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0, 2.0})},
-                             {vec({0.36, -0.04}), vec({2.0})}});
-              }),
-              AllOf(HasSubstr("push_press"), HasSubstr("example 2 has the wrong size")));
+  EXPECT_THAT(
+      thrown_message<MotorError>([] {
+        BlendedPose(
+            "push_press", push_ranges(),
+            {{vec({0.22, -0.3}), vec({0.0})}, {vec({0.3, -0.1}), vec({1.0, 2.0})}, {vec({0.36, -0.04}), vec({2.0})}});
+      }),
+      AllOf(HasSubstr("push_press"), HasSubstr("example 2 has the wrong size")));
 }
 
 }  // namespace

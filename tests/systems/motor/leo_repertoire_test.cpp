@@ -13,10 +13,10 @@
 #include <random>
 #include <set>
 
+#include "selfsim/guard/allowed_cache.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/motor_system/motor_system.hpp"
 #include "selfsim/motor_system/pose_graph.hpp"
-#include "selfsim/guard/allowed_cache.hpp"
 #include "selfsim/robot/model_cache.hpp"
 
 namespace selfsim::motor_system {

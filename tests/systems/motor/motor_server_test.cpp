@@ -172,7 +172,7 @@ TEST(MotorServer, CountsMalformedPacketsByReasonAndDoesNotAnswerThem) {
   good.positions = {0.1, 0.2};
   const std::vector<std::uint8_t> bytes = udp::encode(good);
 
-  client.send_bytes({});                                                       // empty datagram
+  client.send_bytes({});                                                            // empty datagram
   client.send_bytes(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + 10));  // too short
   client.send_bytes(std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 3));     // truncated
   std::vector<std::uint8_t> corrupted = bytes;

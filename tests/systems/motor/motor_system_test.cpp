@@ -21,14 +21,14 @@
 namespace selfsim::motor_system {
 namespace {
 
+using test_support::arm_q;
+using test_support::small_arm;
+using test_support::thrown_message;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::StartsWith;
-using test_support::arm_q;
-using test_support::small_arm;
-using test_support::thrown_message;
 
 // lift: slow enough as authored in its hold, stretched in its moves. sweep: far apart
 // poses with tiny authored durations, one step of each interpolation. aim_at: a blended
@@ -251,7 +251,9 @@ TEST(MovementPlayer, ToPoseGoesThereAndHolds) {
 TEST(MovementPlayer, RefusesBadParametersAndStarts) {
   EXPECT_EQ(thrown_message<MotorError>([] { (void)player("aim_at", pose_q("home")); }),
             "movement 'aim_at': blended pose 'aim' needs parameter 'a'");
-  EXPECT_EQ(thrown_message<MotorError>([] { (void)player("aim_at", pose_q("home"), {{"a", -0.5}}); }),
+  EXPECT_EQ(thrown_message<MotorError>([] {
+              (void)player("aim_at", pose_q("home"), {{"a", -0.5}});
+            }),
             "movement 'aim_at': aim: parameter a = -0.5 is outside [0, 1]");
   EXPECT_THAT(thrown_message<MotorError>([] { (void)player("lift", Eigen::VectorXd::Zero(3)); }),
               AllOf(HasSubstr("movement 'lift'"), HasSubstr("3 values, the robot has 4 degrees of freedom")));
@@ -315,9 +317,10 @@ TEST(MotorSystem, QueuesRequestsInOrderWithIdsAndStatuses) {
   EXPECT_EQ(motor.current(), pose_q("up"));
   EXPECT_EQ(motor.position().to_pose, "up");
   const auto events = motor.take_events();
-  EXPECT_THAT(kinds(events), ElementsAre(std::pair{PlayEvent::Kind::Started, a}, std::pair{PlayEvent::Kind::Finished, a},
-                                         std::pair{PlayEvent::Kind::Started, b}, std::pair{PlayEvent::Kind::Finished, b},
-                                         std::pair{PlayEvent::Kind::Started, c}, std::pair{PlayEvent::Kind::Finished, c}));
+  EXPECT_THAT(kinds(events),
+              ElementsAre(std::pair{PlayEvent::Kind::Started, a}, std::pair{PlayEvent::Kind::Finished, a},
+                          std::pair{PlayEvent::Kind::Started, b}, std::pair{PlayEvent::Kind::Finished, b},
+                          std::pair{PlayEvent::Kind::Started, c}, std::pair{PlayEvent::Kind::Finished, c}));
   EXPECT_EQ(events[0].name, "lift");
   EXPECT_EQ(events[0].requester, "test");
   EXPECT_THAT(motor.take_events(), IsEmpty());
@@ -481,7 +484,8 @@ TEST(MotorSystem, ALaterRequestThatHadStartedRestartsFromTheLastSafePose) {
   EXPECT_EQ(t.movement, "grab");
   EXPECT_LT((t.positions - last_safe).lpNorm<Eigen::Infinity>(), 1e-3) << "grab starts again from the safe pose";
   const auto events = motor.take_events();
-  EXPECT_THAT(kinds(events), ElementsAre(std::pair{PlayEvent::Kind::Failed, first}, std::pair{PlayEvent::Kind::Started, second}));
+  EXPECT_THAT(kinds(events),
+              ElementsAre(std::pair{PlayEvent::Kind::Failed, first}, std::pair{PlayEvent::Kind::Started, second}));
   step_until(motor, [&] { return motor.idle(); });
   EXPECT_EQ(motor.status(second).state, PlayState::Succeeded);
   EXPECT_EQ(motor.current(), pose_q("home"));
@@ -537,8 +541,8 @@ TEST(MotorSystem, ContactsOnlyWhileAMovementWithATargetPlays) {
   MotorSystem motor(graph(), small_arm());
   EXPECT_THAT(motor.step(kDt).contacts, IsEmpty());
   const std::uint64_t grab = motor.request(play("grab", {}, "cup"));
-  const std::uint64_t lift = motor.request(play("lift", {}, "cup"));     // no contacts of its own
-  const std::uint64_t untargeted = motor.request(play("grab"));          // contacts, no target
+  const std::uint64_t lift = motor.request(play("lift", {}, "cup"));  // no contacts of its own
+  const std::uint64_t untargeted = motor.request(play("grab"));       // contacts, no target
   std::size_t with_contacts = 0;
   while (motor.status(grab).state != PlayState::Succeeded) {
     const JointTargets& t = motor.step(kDt);
@@ -615,7 +619,8 @@ TEST(MotorSystem, StateNames) {
     EXPECT_NEAR(interpolate(i, 0.5), 0.5, 1e-12);
     // The peak speed factor is the largest slope.
     double peak = 0.0;
-    for (int k = 0; k < 1000; ++k) peak = std::max(peak, (interpolate(i, (k + 1) / 1000.0) - interpolate(i, k / 1000.0)) * 1000.0);
+    for (int k = 0; k < 1000; ++k)
+      peak = std::max(peak, (interpolate(i, (k + 1) / 1000.0) - interpolate(i, k / 1000.0)) * 1000.0);
     EXPECT_LE(peak, peak_speed_factor(i) + 1e-12);
     EXPECT_GT(peak, peak_speed_factor(i) - 1e-3);
   }

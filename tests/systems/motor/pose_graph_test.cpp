@@ -16,12 +16,12 @@
 namespace selfsim::motor_system {
 namespace {
 
+using test_support::arm_q;
+using test_support::small_arm;
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
-using test_support::arm_q;
-using test_support::small_arm;
 
 const robot::RobotModel& leo() {
   static const robot::RobotModel model =
@@ -96,7 +96,8 @@ void expect_error(const std::string& yaml, const std::string& at, const std::vec
   EXPECT_EQ(e.where().file, "test.yaml");
   EXPECT_EQ(e.where().line, expected.line) << e.what();
   EXPECT_EQ(e.where().column, expected.column) << e.what();
-  EXPECT_THAT(e.what(), HasSubstr("test.yaml:" + std::to_string(expected.line) + ":" + std::to_string(expected.column)));
+  EXPECT_THAT(e.what(),
+              HasSubstr("test.yaml:" + std::to_string(expected.line) + ":" + std::to_string(expected.column)));
   for (const auto& f : fragments) EXPECT_THAT(e.message(), HasSubstr(f));
 }
 
@@ -148,10 +149,10 @@ TEST(PoseGraph, ReadsPosesMovementsAndBabbling) {
 
 TEST(PoseGraph, JointsNotNamedKeepTheRestPosesValues) {
   const PoseGraph g = graph();
-  EXPECT_EQ(config(g, "home"), arm_q(0.0, 0.5, 0.0, 0.0));     // the rest pose: neutral plus its own
-  EXPECT_EQ(config(g, "up"), arm_q(1.0, 0.5, 0.0, 0.0));       // elbow from rest
+  EXPECT_EQ(config(g, "home"), arm_q(0.0, 0.5, 0.0, 0.0));  // the rest pose: neutral plus its own
+  EXPECT_EQ(config(g, "up"), arm_q(1.0, 0.5, 0.0, 0.0));    // elbow from rest
   EXPECT_EQ(config(g, "forward"), arm_q(-0.5, 1.0, 0.0, 0.0));
-  EXPECT_EQ(config(g, "relaxed"), config(g, "home"));          // an empty pose is the rest pose
+  EXPECT_EQ(config(g, "relaxed"), config(g, "home"));  // an empty pose is the rest pose
 }
 
 TEST(PoseGraph, BaseStartsFromAnotherPose) {
@@ -187,7 +188,8 @@ TEST(PoseGraph, BlendedConfigurationWithMissingOrOutOfRangeParametersIsASentence
   EXPECT_EQ(g.configuration(pose(g, "aim"), {}, q), "blended pose 'aim' needs parameter 'a'");
   EXPECT_EQ(g.configuration(pose(g, "aim"), {{"b", 0.5}}, q), "blended pose 'aim' needs parameter 'a'");
   EXPECT_EQ(g.configuration(pose(g, "aim"), {{"a", 1.5}}, q), "aim: parameter a = 1.5 is outside [0, 1]");
-  EXPECT_THAT(g.configuration(pose(g, "aim"), {{"a", std::nan("")}}, q), HasSubstr("parameter a = nan is outside [0, 1]"));
+  EXPECT_THAT(g.configuration(pose(g, "aim"), {{"a", std::nan("")}}, q),
+              HasSubstr("parameter a = nan is outside [0, 1]"));
   EXPECT_EQ(q, Eigen::VectorXd::Constant(4, 9.0));  // untouched
 }
 
@@ -308,18 +310,20 @@ TEST(PoseGraphErrors, UnknownBaseOrRestPose) {
 }
 
 TEST(PoseGraphErrors, BaseCycle) {
-  expect_error("poses:\n  rest: {}\n  a: {base: b, joints: {elbow: 1}}\n  b: {base: a, joints: {elbow: 2}}\n"
-               "movements:\n  m: {path: [a]}\n",
-               "a: {base", {"pose 'a' is its own base (a cycle of 'base')"});
+  expect_error(
+      "poses:\n  rest: {}\n  a: {base: b, joints: {elbow: 1}}\n  b: {base: a, joints: {elbow: 2}}\n"
+      "movements:\n  m: {path: [a]}\n",
+      "a: {base", {"pose 'a' is its own base (a cycle of 'base')"});
   expect_error("poses:\n  rest: {}\n  self: {base: self, joints: {elbow: 1}}\nmovements:\n  m: {path: [self]}\n",
                "self:", {"pose 'self' is its own base"});
 }
 
 TEST(PoseGraphErrors, RestPoseWithABase) {
   // The other poses start from the rest pose, so it cannot start from one of them.
-  expect_error("poses:\n  rest: {base: ready, joints: {elbow: 1}}\n  ready: {shoulder: 0.5}\nmovements:\n"
-               "  m: {path: [ready]}\n",
-               "ready,", {"rest pose 'rest'", "base"});
+  expect_error(
+      "poses:\n  rest: {base: ready, joints: {elbow: 1}}\n  ready: {shoulder: 0.5}\nmovements:\n"
+      "  m: {path: [ready]}\n",
+      "ready,", {"rest pose 'rest'", "base"});
 }
 
 TEST(PoseGraphErrors, MovementWithNoPathOrAnEmptyOne) {
@@ -342,16 +346,18 @@ TEST(PoseGraphErrors, ValueOutsideTheJointsLimits) {
   expect_error("poses:\n  rest: {}\n  bent: {elbow: lots}\nmovements:\n  m: {path: [bent]}\n", "lots",
                {"elbow must be a finite number"});
   // In a blend example too.
-  expect_error("poses:\n  rest: {}\nblended:\n  b:\n    parameters: {a: [0, 1]}\n    examples:\n"
-               "      - {at: [0], joints: {elbow: 0.1}}\n      - {at: [1], joints: {elbow: 3.0}}\n"
-               "movements:\n  m: {path: [b]}\n",
-               "3.0", {"blended pose 'b', example 2", "elbow = 3 is outside its limits [0, 2.5]"});
+  expect_error(
+      "poses:\n  rest: {}\nblended:\n  b:\n    parameters: {a: [0, 1]}\n    examples:\n"
+      "      - {at: [0], joints: {elbow: 0.1}}\n      - {at: [1], joints: {elbow: 3.0}}\n"
+      "movements:\n  m: {path: [b]}\n",
+      "3.0", {"blended pose 'b', example 2", "elbow = 3 is outside its limits [0, 2.5]"});
 }
 
 TEST(PoseGraphErrors, BlendExampleOutsideItsRange) {
-  const std::string yaml = "poses:\n  rest: {}\nblended:\n  b:\n    parameters: {a: [0, 1]}\n    examples:\n"
-                           "      - {at: [0], joints: {elbow: 0.1}}\n      - {at: [1.5], joints: {elbow: 1.0}}\n"
-                           "movements:\n  m: {path: [b]}\n";
+  const std::string yaml =
+      "poses:\n  rest: {}\nblended:\n  b:\n    parameters: {a: [0, 1]}\n    examples:\n"
+      "      - {at: [0], joints: {elbow: 0.1}}\n      - {at: [1.5], joints: {elbow: 1.0}}\n"
+      "movements:\n  m: {path: [b]}\n";
   expect_error(yaml, "1.5", {"blended pose 'b', example 2: a is outside its range"});
 }
 
@@ -362,17 +368,20 @@ TEST(PoseGraphErrors, BlendThatCannotBlend) {
                {"blended pose 'b': the range of 'a' is empty"});
   expect_error(head + "    parameters: {a: [0, 1]}\n    examples: [{at: [0.5], joints: {elbow: 1}}]\n" + tail,
                "parameters", {"blended pose 'b' has 1 examples; 1 parameters need at least 2"});
+  expect_error(
+      head + "    parameters: {a: [0, 1]}\n    examples: [{at: [0.5], joints: {}}, {at: [0.5], joints: {}}]\n" + tail,
+      "parameters", {"examples 1 and 2 are at the same parameters"});
   expect_error(head +
-                   "    parameters: {a: [0, 1]}\n    examples: [{at: [0.5], joints: {}}, {at: [0.5], joints: {}}]\n" +
+                   "    parameters: {a: [0, 1], c: [0, 1]}\n    examples: [{at: [0, 0], joints: {}}, "
+                   "{at: [0.5, 0.5], joints: {}}, {at: [1, 1], joints: {}}]\n" +
                    tail,
-               "parameters", {"examples 1 and 2 are at the same parameters"});
-  expect_error(head + "    parameters: {a: [0, 1], c: [0, 1]}\n    examples: [{at: [0, 0], joints: {}}, "
-                      "{at: [0.5, 0.5], joints: {}}, {at: [1, 1], joints: {}}]\n" + tail,
                "parameters", {"lie on a line"});
   expect_error(head + "    parameters: {a: [0, 1]}\n    examples: [{at: [0, 1], joints: {}}]\n" + tail, "{at",
                {"blended pose 'b', example 1: 'at' must list 1 parameter values"});
-  expect_error(head + "    parameters: {a: [0, 1]}\n" + tail, "parameters", {"blended pose 'b' needs a list of 'examples'"});
-  expect_error(head + "    examples: [{at: [0], joints: {}}]\n" + tail, "examples", {"blended pose 'b' needs 'parameters'"});
+  expect_error(head + "    parameters: {a: [0, 1]}\n" + tail, "parameters",
+               {"blended pose 'b' needs a list of 'examples'"});
+  expect_error(head + "    examples: [{at: [0], joints: {}}]\n" + tail, "examples",
+               {"blended pose 'b' needs 'parameters'"});
   expect_error(head + "    parameters: {a: [0, 1]}\n    examples: [{at: [0]}]\n" + tail, "{at",
                {"blended pose 'b', example 1 needs 'joints'"});
   expect_error(head + "    parameters: {a: 1}\n    examples: [{at: [0], joints: {}}]\n" + tail, "1}",
@@ -392,14 +401,14 @@ TEST(PoseGraphErrors, MalformedYaml) {
 }
 
 TEST(PoseGraphErrors, UnknownKeysSuggestTheNearest) {
-  expect_error("poses:\n  rest: {}\nmovement:\n  m: {path: [rest]}\n", "movement:",
-               {"unknown key 'movement' in the pose graph", "did you mean 'movements'?"});
-  expect_error("poses:\n  rest: {}\nmovements:\n  m: {path: [rest], contact: [hand]}\n", "contact:",
-               {"unknown key 'contact' in movement 'm'", "did you mean 'contacts'?"});
+  expect_error("poses:\n  rest: {}\nmovement:\n  m: {path: [rest]}\n",
+               "movement:", {"unknown key 'movement' in the pose graph", "did you mean 'movements'?"});
+  expect_error("poses:\n  rest: {}\nmovements:\n  m: {path: [rest], contact: [hand]}\n",
+               "contact:", {"unknown key 'contact' in movement 'm'", "did you mean 'contacts'?"});
   expect_error("poses:\n  rest: {}\nmovements:\n  m: {path: [{pose: rest, hld: 1}]}\n", "hld",
                {"unknown key 'hld' in movement 'm', step 1", "did you mean 'hold'?"});
-  expect_error("poses:\n  rest: {}\n  a: {base: rest, joint: {elbow: 1}}\nmovements:\n  m: {path: [a]}\n", "joint:",
-               {"unknown key 'joint' in pose 'a'", "did you mean 'joints'?"});
+  expect_error("poses:\n  rest: {}\n  a: {base: rest, joint: {elbow: 1}}\nmovements:\n  m: {path: [a]}\n",
+               "joint:", {"unknown key 'joint' in pose 'a'", "did you mean 'joints'?"});
   expect_error("poses:\n  rest: {}\nblended:\n  b:\n    parameter: {a: [0, 1]}\nmovements:\n  m: {path: [rest]}\n",
                "parameter:", {"unknown key 'parameter' in blended pose 'b'", "did you mean 'parameters'?"});
   expect_error("poses:\n  rest: {}\nmovements:\n  m: {path: [rest], contacts: [hnd]}\n", "hnd",
@@ -423,14 +432,16 @@ TEST(PoseGraphErrors, UnknownInterpolation) {
 }
 
 TEST(PoseGraphErrors, DefinedTwice) {
-  expect_error("poses:\n  rest: {}\n  a: {elbow: 1}\nblended:\n  a:\n    parameters: {p: [0, 1]}\n"
-               "    examples: [{at: [0], joints: {}}, {at: [1], joints: {}}]\nmovements:\n  m: {path: [a]}\n",
-               "a:\n    parameters", {"pose 'a' is defined twice"});
+  expect_error(
+      "poses:\n  rest: {}\n  a: {elbow: 1}\nblended:\n  a:\n    parameters: {p: [0, 1]}\n"
+      "    examples: [{at: [0], joints: {}}, {at: [1], joints: {}}]\nmovements:\n  m: {path: [a]}\n",
+      "a:\n    parameters", {"pose 'a' is defined twice"});
 }
 
 TEST(PoseGraphErrors, BabblingPosesMustBeKnownAndFixed) {
-  const std::string head = "poses:\n  rest: {}\nblended:\n  b:\n    parameters: {p: [0, 1]}\n"
-                           "    examples: [{at: [0], joints: {}}, {at: [1], joints: {}}]\n";
+  const std::string head =
+      "poses:\n  rest: {}\nblended:\n  b:\n    parameters: {p: [0, 1]}\n"
+      "    examples: [{at: [0], joints: {}}, {at: [1], joints: {}}]\n";
   const std::string tail = "movements:\n  m: {path: [rest]}\n";
   expect_error(head + "babbling:\n  arm: [rest, rst2]\n" + tail, "rst2", {"unknown pose 'rst2'"});
   expect_error(head + "babbling:\n  arm: [b]\n" + tail, "b]", {"babbling pose 'b' must be a fixed pose"});

@@ -8,11 +8,11 @@
 #include <memory>
 #include <random>
 
+#include "../../support/tiny_guarded_robot.hpp"
 #include "selfsim/guard/allowed_collisions.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/motor_system/segment_upsampler.hpp"
 #include "selfsim/robot/robot_model.hpp"
-#include "../../support/tiny_guarded_robot.hpp"
 
 using namespace selfsim;
 using motor_system::PushResult;
@@ -98,7 +98,7 @@ TEST(SegmentUpsampler, RandomWalkNeverLeavesTheCheckedSegments) {
   std::size_t holds = 0;
   for (int k = 0; k < 300; ++k) {
     if (k % 17 == 0) direction = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.06;  // turns
-    if (k % 41 == 0) direction = -direction;                                       // reversals
+    if (k % 41 == 0) direction = -direction;                                      // reversals
     Eigen::Vector3d target = q + direction;
     if (k % 53 == 0) target = q + Eigen::Vector3d(1.0, 0, 0);  // too fast: the guard holds instead
     if (k % 29 == 0) target = q;                               // a pause
@@ -265,7 +265,7 @@ TEST(SegmentUpsampler, PlaysOneTickLateAndStopsAtRestWhenTheNextCommandIsLate) {
   EXPECT_TRUE(u.idle());
   EXPECT_EQ(u.counters().late, 0u);
   ASSERT_EQ(u.push(c3, 0.040, 0.01), PushResult::Queued);
-  EXPECT_EQ(u.counters().late, 1u);  // c2 had started without it
+  EXPECT_EQ(u.counters().late, 1u);                // c2 had started without it
   EXPECT_DOUBLE_EQ(u.next_due(), 0.040 + 0.0125);  // the lead is re-established
   const auto resumed = u.next(0.0560);
   ASSERT_TRUE(resumed.has_value());

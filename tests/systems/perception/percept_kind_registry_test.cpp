@@ -65,7 +65,8 @@ std::string add_error(const std::string& name, ps::PerceptFactory::Builder build
 }
 
 TypeInfo type(const std::string& name) {
-  return TypeInfo{name, "", std::nullopt, {}, [](const ComponentArgs&) -> std::unique_ptr<Component> { return nullptr; }};
+  return TypeInfo{
+      name, "", std::nullopt, {}, [](const ComponentArgs&) -> std::unique_ptr<Component> { return nullptr; }};
 }
 
 PluginInfo plugin(const std::string& name) { return PluginInfo{name, "1.0.0", "", "", "", {}}; }
@@ -83,7 +84,8 @@ std::string commit_error(Registry& registry, const std::string& name, std::vecto
 
 class Counter final : public Component {
  public:
-  Counter(const ComponentArgs&, const Registry& registry) : kinds_seen(registry.extensions(ps::kPerceptKindPoint).size()) {}
+  Counter(const ComponentArgs&, const Registry& registry)
+      : kinds_seen(registry.extensions(ps::kPerceptKindPoint).size()) {}
   void tick(TickContext&) override {}
   std::size_t kinds_seen;
 };
@@ -136,8 +138,9 @@ TEST(RegistryPerceptKinds, TypesAndKindsShareOneNamespaceAndCommitsAreAllOrNothi
   EXPECT_THAT(commit_error(registry, "second", {type("sensor.fresh")}, {kind("percept.tree")}),
               HasSubstr("registers percept kind 'percept.tree', which plugin 'first' already registered as a "
                         "component type; nothing from 'second' was registered"));
-  EXPECT_THAT(commit_error(registry, "second", {type("percept.pressure")}, {}),
-              HasSubstr("registers type 'percept.pressure', which plugin 'first' already registered as a percept kind"));
+  EXPECT_THAT(
+      commit_error(registry, "second", {type("percept.pressure")}, {}),
+      HasSubstr("registers type 'percept.pressure', which plugin 'first' already registered as a percept kind"));
   EXPECT_THAT(commit_error(registry, "second", {}, {kind("percept.slip"), kind("percept.slip")}),
               HasSubstr("registers percept kind 'percept.slip' twice"));
   EXPECT_THAT(commit_error(registry, "second", {type("percept.slip")}, {kind("percept.slip")}),
@@ -180,7 +183,9 @@ TEST(RegistryFactories, ATypeConstructibleWithTheRegistryIsGivenIt) {
   EXPECT_EQ(dynamic_cast<Counter&>(*made).kinds_seen, 1u);
 
   TypeInfo both = type("sensor.both");
-  both.factory_with_registry = [](const ComponentArgs& a, const Registry& r) { return std::make_unique<Counter>(a, r); };
+  both.factory_with_registry = [](const ComponentArgs& a, const Registry& r) {
+    return std::make_unique<Counter>(a, r);
+  };
   EXPECT_THAT(commit_error(registry, "other", {both}, {}), HasSubstr("with two factories"));
 }
 
@@ -191,14 +196,16 @@ TEST(RegisteredPerceptFactory, HasTheStandardKindsAndTheRegisteredOnes) {
   EXPECT_TRUE(factory.has("pressure"));
   EXPECT_TRUE(factory.has("colour"));
   EXPECT_THAT(factory.describe(), HasSubstr("pressure: has a named value {key: NAME}"));
-  const auto tree = ps::parse_percept_tree("percepts:\n  - {kind: pressure, name: pad, key: force}\n", "tree.yaml", factory);
+  const auto tree =
+      ps::parse_percept_tree("percepts:\n  - {kind: pressure, name: pad, key: force}\n", "tree.yaml", factory);
   ps::PerceptDatum datum;
   datum.values["force"] = 3.5;
   const auto collection = tree.evaluate(datum);
   EXPECT_DOUBLE_EQ(collection.match("pad"), 1.0);
   EXPECT_DOUBLE_EQ(collection.values.at("force"), 3.5);
   // A factory from the kinds alone: nothing extra in an empty registry.
-  EXPECT_EQ(ps::PerceptFactory::with_registered_kinds(Registry()).kinds(), ps::PerceptFactory::with_standard_kinds().kinds());
+  EXPECT_EQ(ps::PerceptFactory::with_registered_kinds(Registry()).kinds(),
+            ps::PerceptFactory::with_standard_kinds().kinds());
 }
 
 TEST(RegisteredPerceptFactory, AnUnknownKindNamesItsLocationAndTheNearestRegisteredKind) {
@@ -223,15 +230,15 @@ TEST(RegisteredPerceptFactory, AnUnknownKindNamesItsLocationAndTheNearestRegiste
 
 TEST(RegisteredPerceptFactory, ABuilderThatFailsOrBuildsNothingIsAnErrorAtTheNode) {
   Registry registry;
-  registry.commit(plugin("touch"), nullptr, {},
-                  {kind_with("percept.broken",
-                             [](const std::string&, const ps::PerceptParams&) -> std::unique_ptr<ps::Percept> {
-                               throw std::runtime_error("the calibration table is empty");
-                             }),
-                   kind_with("percept.empty",
-                             [](const std::string&, const ps::PerceptParams&) -> std::unique_ptr<ps::Percept> {
-                               return nullptr;
-                             })});
+  registry.commit(
+      plugin("touch"), nullptr, {},
+      {kind_with("percept.broken",
+                 [](const std::string&, const ps::PerceptParams&) -> std::unique_ptr<ps::Percept> {
+                   throw std::runtime_error("the calibration table is empty");
+                 }),
+       kind_with("percept.empty", [](const std::string&, const ps::PerceptParams&) -> std::unique_ptr<ps::Percept> {
+         return nullptr;
+       })});
   const auto factory = ps::PerceptFactory::with_registered_kinds(registry);
   try {
     (void)ps::parse_percept_tree("percepts:\n  - {kind: broken}\n", "tree.yaml", factory);

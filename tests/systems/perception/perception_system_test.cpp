@@ -185,7 +185,8 @@ TEST(PerceptTreeYaml, ErrorsNameFileLineAndColumn) {
   EXPECT_THAT(tree_error("percepts:\n  - {kind: colour, hue: [1, 2]}\n"), HasSubstr("unknown parameter 'hue'"));
   EXPECT_THAT(tree_error("percepts:\n  - {kind: colour, s: [0.5, 2]}\n"), HasSubstr("tree.yaml:2:20"));
   EXPECT_THAT(tree_error("percepts:\n  - {kind: lit}\n  - {kind: lit}\n"), HasSubstr("tree.yaml:3:5"));
-  EXPECT_THAT(tree_error("percepts:\n  - {kind: lit}\n  - {kind: lit}\n"), HasSubstr("already has a percept named 'lit'"));
+  EXPECT_THAT(tree_error("percepts:\n  - {kind: lit}\n  - {kind: lit}\n"),
+              HasSubstr("already has a percept named 'lit'"));
   EXPECT_THAT(tree_error("percepts:\n  - {name: x}\n"), HasSubstr("needs a 'kind'"));
   EXPECT_THAT(tree_error("percepts:\n  - {kind: lit, pass: 2}\n"), HasSubstr("tree.yaml:2:17"));
   EXPECT_THAT(tree_error("percepts: [\n"), HasSubstr("tree.yaml:"));
@@ -214,7 +215,7 @@ TEST(PerceptTreeJson, BuildsTheSameTreeAndNamesTheNodePath) {
 TEST(PerceptFactory, DocumentsItsKindsAndRefusesDuplicates) {
   PerceptFactory f = PerceptFactory::with_standard_kinds();
   EXPECT_THAT(f.kinds(), ::testing::IsSupersetOf({"visual", "mocap", "face", "auditory", "modality", "object_class",
-                                                   "colour", "lit", "position", "hand"}));
+                                                  "colour", "lit", "position", "hand"}));
   EXPECT_THAT(f.describe(), HasSubstr("colour: HSV ranges"));
   EXPECT_THROW(f.add("lit", "again", [](const std::string&, const PerceptParams&) { return nullptr; }), Error);
 }

@@ -58,16 +58,31 @@ TEST(Leo, ArmsAreSixDofChainsEndingInFingertips) {
 
 TEST(Leo, NamesTheHeadAndFaceSystematically) {
   const RobotModel& model = leo();
-  for (const char* name :
-       {"torso_yaw", "torso_pitch", "neck_yaw", "neck_pitch", "neck_roll", "head_pitch", "jaw", "nose_wrinkle", "chin",
-        "upper_lip", "lower_lip"}) {
+  for (const char* name : {"torso_yaw", "torso_pitch", "neck_yaw", "neck_pitch", "neck_roll", "head_pitch", "jaw",
+                           "nose_wrinkle", "chin", "upper_lip", "lower_lip"}) {
     EXPECT_TRUE(model.find_dof(name).has_value()) << name;
   }
   for (const std::string side : {"right_", "left_"}) {
-    for (const char* part :
-         {"ear_pitch", "ear_roll", "eye_yaw", "eye_pitch", "upper_eyelid", "upper_eyelid_roll", "lower_eyelid",
-          "brow_inner", "brow_middle", "brow_outer", "cheek", "mouth_corner_raise", "mouth_corner_stretch",
-          "upper_lip", "lower_lip", "thumb_yaw", "thumb_flex", "index", "middle", "ring"}) {
+    for (const char* part : {"ear_pitch",
+                             "ear_roll",
+                             "eye_yaw",
+                             "eye_pitch",
+                             "upper_eyelid",
+                             "upper_eyelid_roll",
+                             "lower_eyelid",
+                             "brow_inner",
+                             "brow_middle",
+                             "brow_outer",
+                             "cheek",
+                             "mouth_corner_raise",
+                             "mouth_corner_stretch",
+                             "upper_lip",
+                             "lower_lip",
+                             "thumb_yaw",
+                             "thumb_flex",
+                             "index",
+                             "middle",
+                             "ring"}) {
       EXPECT_TRUE(model.find_dof(side + part).has_value()) << side + part;
     }
   }
@@ -105,8 +120,8 @@ TEST(Leo, BodyCollidesAsMeshesInThreeFormats) {
   for (const MeshShape* m : model.meshes()) formats.insert(m->path.extension().string());
   EXPECT_EQ(formats, (std::set<std::string>{".dae", ".obj", ".stl"}));
 
-  for (const char* name : {"hips", "torso", "right_upper_arm", "left_forearm", "right_hand", "neck", "head", "left_ear",
-                           "jaw"}) {
+  for (const char* name :
+       {"hips", "torso", "right_upper_arm", "left_forearm", "right_hand", "neck", "head", "left_ear", "jaw"}) {
     const Link& link = model.link(name);
     ASSERT_FALSE(link.collisions.empty()) << name;
     ASSERT_NE(link.collisions[0].mesh(), nullptr) << name;
@@ -183,7 +198,8 @@ TEST(Leo, ArmsMirrorEachOther) {
     EXPECT_NEAR(left.z(), right.z(), 1e-12) << part;
   }
   // Positive shoulder roll lifts the arm away from the body, on both sides.
-  const auto lifted = model.forward_kinematics(model.configuration({{"right_shoulder_roll", 1.0}, {"left_shoulder_roll", 1.0}}));
+  const auto lifted =
+      model.forward_kinematics(model.configuration({{"right_shoulder_roll", 1.0}, {"left_shoulder_roll", 1.0}}));
   EXPECT_LT(lifted[model.link_index("right_hand")].translation().y(), -0.3);
   EXPECT_GT(lifted[model.link_index("left_hand")].translation().y(), 0.3);
   // Positive shoulder pitch raises the arm forward.

@@ -57,7 +57,8 @@ TEST(RobotInfo, TextListsLinksJointsLimitsAndMeshes) {
   const RobotModel meshes = RobotModel::load(kData / "meshes.urdf", options);
   const std::string mesh_text = robot_info_text(meshes);
   EXPECT_THAT(mesh_text, HasSubstr("meshes (6):"));
-  EXPECT_THAT(mesh_text, HasSubstr((kData / "testpkg/meshes/box.stl").string() + " (scale 2 3 4): 8 vertices, 12 triangles"));
+  EXPECT_THAT(mesh_text,
+              HasSubstr((kData / "testpkg/meshes/box.stl").string() + " (scale 2 3 4): 8 vertices, 12 triangles"));
   EXPECT_THAT(mesh_text, HasSubstr("box 0.4 0.3 0.2"));
   EXPECT_THAT(mesh_text, HasSubstr("mesh box.obj (8 vertices)"));
 }
@@ -92,7 +93,8 @@ TEST(RobotInfo, Json) {
 }
 
 TEST(RobotInfoCli, PrintsLeo) {
-  if (!cli_has_robot_command()) GTEST_SKIP() << "selfsim has no `robot` subcommand: main.cpp must call add_robot_command";
+  if (!cli_has_robot_command())
+    GTEST_SKIP() << "selfsim has no `robot` subcommand: main.cpp must call add_robot_command";
   const CliRun text = run_cli("robot info " + (kSource / "configs/robots/leo/leo.urdf").string());
   ASSERT_EQ(text.status, 0) << text.output;
   EXPECT_THAT(text.output, HasSubstr("robot 'leo'"));
@@ -108,9 +110,11 @@ TEST(RobotInfoCli, PrintsLeo) {
 }
 
 TEST(RobotInfoCli, PackagePathsAndErrors) {
-  if (!cli_has_robot_command()) GTEST_SKIP() << "selfsim has no `robot` subcommand: main.cpp must call add_robot_command";
+  if (!cli_has_robot_command())
+    GTEST_SKIP() << "selfsim has no `robot` subcommand: main.cpp must call add_robot_command";
   const std::string urdf = (kData / "meshes.urdf").string();
-  const CliRun ok = run_cli("robot info " + urdf + " --package-path testpkg=" + (kData / "testpkg").string() + " --json");
+  const CliRun ok =
+      run_cli("robot info " + urdf + " --package-path testpkg=" + (kData / "testpkg").string() + " --json");
   ASSERT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(nlohmann::json::parse(ok.output)["meshes"].size(), 6u);
 

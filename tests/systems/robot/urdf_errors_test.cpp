@@ -83,10 +83,11 @@ TEST(UrdfErrors, UrdfdomsOwnChecksAreSurfaced) {
 TEST(UrdfErrors, TextThatIsNotARobot) {
   EXPECT_THROW((void)RobotModel::parse("<html/>", "page.html", kData), RobotModelError);
   try {
-    (void)RobotModel::parse("<robot name='r'><link name='a'/><joint name='j' type='revolute'>"
-                            "<parent link='a'/><child link='b'/><limit lower='1' upper='0' effort='1' velocity='1'/>"
-                            "</joint><link name='b'/></robot>",
-                            "inline.urdf", kData);
+    (void)RobotModel::parse(
+        "<robot name='r'><link name='a'/><joint name='j' type='revolute'>"
+        "<parent link='a'/><child link='b'/><limit lower='1' upper='0' effort='1' velocity='1'/>"
+        "</joint><link name='b'/></robot>",
+        "inline.urdf", kData);
     FAIL();
   } catch (const RobotModelError& e) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr("inline.urdf:1"), HasSubstr("joint 'j'"), HasSubstr("lower limit")));

@@ -122,8 +122,7 @@ class Bus {
   }
 
   template <typename T>
-  [[nodiscard]] Subscriber<T> consume(const std::string& component, const std::string& channel,
-                                      bool optional = false) {
+  [[nodiscard]] Subscriber<T> consume(const std::string& component, const std::string& channel, bool optional = false) {
     std::lock_guard lock(mutex_);
     Channel<T>* typed = channel_for<T>(component, channel);
     consumers_.push_back({component, channel, typed->type_name(), optional});

@@ -24,7 +24,7 @@ namespace selfsim {
 
 // The robot model a config names (its `robot:` block), for components that need it.
 struct RobotModelRef {
-  std::string model_path;                             // absolute, or empty when the config names none
+  std::string model_path;                            // absolute, or empty when the config names none
   std::map<std::string, std::string> package_paths;  // package://NAME/... -> DIR
 };
 

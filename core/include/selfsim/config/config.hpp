@@ -25,7 +25,7 @@ struct RawParam {
   nlohmann::json value;     // scalars: int, double, bool or string as YAML would read them
   std::string scalar_text;  // the scalar's text as written (for string parameters)
   bool is_scalar = false;
-  bool is_quoted = false;   // a quoted scalar is always a string
+  bool is_quoted = false;  // a quoted scalar is always a string
   SourceLocation key_at;
   SourceLocation value_at;
 };

@@ -153,8 +153,8 @@ class YamlReader {
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
     });
     if (!ok) {
-      problem(node, "'" + key + "' of " + what + " must be a name of letters, digits and underscores, not '" + text +
-                        "'");
+      problem(node,
+              "'" + key + "' of " + what + " must be a name of letters, digits and underscores, not '" + text + "'");
       return false;
     }
     out = text;

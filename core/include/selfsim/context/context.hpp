@@ -185,8 +185,8 @@ class Context : public std::enable_shared_from_this<Context> {
   std::string path_;
   std::size_t depth_ = 0;
   bool active_ = true;
-  std::string ended_by_;                      // set when an ancestor's end ended this one
-  std::shared_ptr<Context> parent_;           // keeps the parent alive; reset on end
+  std::string ended_by_;                          // set when an ancestor's end ended this one
+  std::shared_ptr<Context> parent_;               // keeps the parent alive; reset on end
   std::vector<std::weak_ptr<Context>> children_;  // open children, in opening order
   std::map<std::string, Entry, std::less<>> entries_;
   std::weak_ptr<detail::RootRegistry> registry_;  // roots only: the tree's list of roots

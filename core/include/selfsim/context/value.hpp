@@ -39,18 +39,23 @@ enum class ValueType { Bool, Int, Double, String, Vec3, Object };
 
 // The C++ types a context stores, exactly (get<T> and try_get<T> take one of these).
 template <typename T>
-concept ContextValueType =
-    std::same_as<T, bool> || std::same_as<T, std::int64_t> || std::same_as<T, double> ||
+concept ContextValueType = std::same_as<T, bool> || std::same_as<T, std::int64_t> || std::same_as<T, double> ||
     std::same_as<T, std::string> || std::same_as<T, Eigen::Vector3d> || std::same_as<T, ObjectRef>;
 
 template <ContextValueType T>
 [[nodiscard]] constexpr ValueType value_type_of() noexcept {
-  if constexpr (std::same_as<T, bool>) return ValueType::Bool;
-  else if constexpr (std::same_as<T, std::int64_t>) return ValueType::Int;
-  else if constexpr (std::same_as<T, double>) return ValueType::Double;
-  else if constexpr (std::same_as<T, std::string>) return ValueType::String;
-  else if constexpr (std::same_as<T, Eigen::Vector3d>) return ValueType::Vec3;
-  else return ValueType::Object;
+  if constexpr (std::same_as<T, bool>)
+    return ValueType::Bool;
+  else if constexpr (std::same_as<T, std::int64_t>)
+    return ValueType::Int;
+  else if constexpr (std::same_as<T, double>)
+    return ValueType::Double;
+  else if constexpr (std::same_as<T, std::string>)
+    return ValueType::String;
+  else if constexpr (std::same_as<T, Eigen::Vector3d>)
+    return ValueType::Vec3;
+  else
+    return ValueType::Object;
 }
 
 // A value as text, for logs and dumps: true, 42, 0.5, 1.0, "text" (quoted, escaped),

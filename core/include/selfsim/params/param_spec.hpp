@@ -15,8 +15,8 @@ namespace selfsim {
 
 enum class ParamType {
   Bool,
-  Int,         // 64-bit signed
-  Double,      // integers are accepted
+  Int,     // 64-bit signed
+  Double,  // integers are accepted
   String,
   Path,        // a string; relative paths resolve against the config file's folder
   Vec3,        // three numbers: [x, y, z]
@@ -26,8 +26,8 @@ enum class ParamType {
 
 [[nodiscard]] const char* to_string(ParamType type);
 
-using ParamValue = std::variant<bool, std::int64_t, double, std::string, Eigen::Vector3d,
-                                std::vector<std::string>, nlohmann::json>;
+using ParamValue =
+    std::variant<bool, std::int64_t, double, std::string, Eigen::Vector3d, std::vector<std::string>, nlohmann::json>;
 
 // A value as JSON (for --json output and the event log).
 [[nodiscard]] nlohmann::json to_json(const ParamValue& value);

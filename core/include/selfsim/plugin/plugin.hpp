@@ -29,17 +29,17 @@
 
 #define SELFSIM_PLUGIN_EXPORT __attribute__((visibility("default")))
 
-#define SELFSIM_PLUGIN(NAME, VERSION)                                                                 \
-  static void selfsim_register_types_##NAME(::selfsim::PluginRegistrar& registrar);                \
-  extern "C" SELFSIM_PLUGIN_EXPORT const ::selfsim::PluginManifest* selfsim_plugin_entry() {         \
-    static const ::selfsim::PluginManifest manifest{SELFSIM_PLUGIN_ABI_VERSION,                      \
-                                                    sizeof(::selfsim::PluginManifest),               \
-                                                    alignof(::selfsim::PluginManifest),              \
-                                                    SELFSIM_COMPILER_STRING,                         \
-                                                    SELFSIM_VERSION_STRING,                          \
-                                                    #NAME,                                           \
-                                                    VERSION,                                         \
-                                                    &selfsim_register_types_##NAME};                 \
-    return &manifest;                                                                                \
-  }                                                                                                  \
+#define SELFSIM_PLUGIN(NAME, VERSION)                                                        \
+  static void selfsim_register_types_##NAME(::selfsim::PluginRegistrar& registrar);          \
+  extern "C" SELFSIM_PLUGIN_EXPORT const ::selfsim::PluginManifest* selfsim_plugin_entry() { \
+    static const ::selfsim::PluginManifest manifest{SELFSIM_PLUGIN_ABI_VERSION,              \
+                                                    sizeof(::selfsim::PluginManifest),       \
+                                                    alignof(::selfsim::PluginManifest),      \
+                                                    SELFSIM_COMPILER_STRING,                 \
+                                                    SELFSIM_VERSION_STRING,                  \
+                                                    #NAME,                                   \
+                                                    VERSION,                                 \
+                                                    &selfsim_register_types_##NAME};         \
+    return &manifest;                                                                        \
+  }                                                                                          \
   static void selfsim_register_types_##NAME([[maybe_unused]] ::selfsim::PluginRegistrar& registrar)

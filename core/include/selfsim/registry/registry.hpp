@@ -38,8 +38,8 @@ using ComponentFactory = std::function<std::unique_ptr<Component>(const Componen
 using RegistryComponentFactory = std::function<std::unique_ptr<Component>(const ComponentArgs&, const Registry&)>;
 
 struct TypeInfo {
-  std::string name;     // "role.name"
-  std::string summary;  // one line
+  std::string name;            // "role.name"
+  std::string summary;         // one line
   std::optional<Stage> stage;  // none: the role's default stage
   std::vector<ParamSpec> params;
   ComponentFactory factory;
@@ -84,7 +84,8 @@ class PluginRegistrar {
            std::optional<Stage> stage = std::nullopt) {
     TypeInfo info{std::move(name), std::move(summary), stage, std::move(params), nullptr};
     if constexpr (std::is_constructible_v<T, const ComponentArgs&, const Registry&>) {
-      info.factory_with_registry = [](const ComponentArgs& args, const Registry& registry) -> std::unique_ptr<Component> {
+      info.factory_with_registry = [](const ComponentArgs& args,
+                                      const Registry& registry) -> std::unique_ptr<Component> {
         return std::make_unique<T>(args, registry);
       };
     } else {

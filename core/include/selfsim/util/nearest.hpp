@@ -12,6 +12,7 @@ namespace selfsim {
 
 // The candidate with the smallest edit distance to `name`, if it is close enough to be a
 // plausible typo (at most a third of the longer name's length, and at least one edit).
-[[nodiscard]] std::optional<std::string> nearest_name(std::string_view name, const std::vector<std::string>& candidates);
+[[nodiscard]] std::optional<std::string> nearest_name(std::string_view name,
+                                                      const std::vector<std::string>& candidates);
 
 }  // namespace selfsim

@@ -16,7 +16,8 @@ ActionTuple& ActionGroup::add(std::unique_ptr<ActionTuple> tuple) {
 }
 
 ActionTuple& ActionGroup::add(std::string name, Signal trigger, Signal do_until, std::unique_ptr<Action> action) {
-  return add(std::make_unique<ActionTuple>(std::move(name), std::move(trigger), std::move(do_until), std::move(action)));
+  return add(
+      std::make_unique<ActionTuple>(std::move(name), std::move(trigger), std::move(do_until), std::move(action)));
 }
 
 ActionTuple* ActionGroup::find(const std::string& name) const {

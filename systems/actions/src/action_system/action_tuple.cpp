@@ -14,7 +14,10 @@ Signal always(double value) {
 Signal never() { return always(0.0); }
 
 ActionTuple::ActionTuple(std::string name, Signal trigger, Signal do_until, std::unique_ptr<Action> action)
-    : name_(std::move(name)), trigger_(std::move(trigger)), do_until_(std::move(do_until)), action_(std::move(action)) {}
+    : name_(std::move(name)),
+      trigger_(std::move(trigger)),
+      do_until_(std::move(do_until)),
+      action_(std::move(action)) {}
 
 ActionTuple::~ActionTuple() = default;
 

@@ -38,10 +38,14 @@ Binding Binding::computed(std::string key, std::string what, Compute compute) {
 
 std::string Binding::describe() const {
   switch (source) {
-    case Source::Key: return key + " := " + from;
-    case Source::Relation: return key + " := " + relation + "(" + from + ")";
-    case Source::Constant: return key + " := " + to_string(constant);
-    case Source::Computed: return key + " := " + what;
+    case Source::Key:
+      return key + " := " + from;
+    case Source::Relation:
+      return key + " := " + relation + "(" + from + ")";
+    case Source::Constant:
+      return key + " := " + to_string(constant);
+    case Source::Computed:
+      return key + " := " + what;
   }
   return key;
 }

@@ -48,8 +48,8 @@ class ActivateCondition final : public action_system::Action {
 
 }  // namespace
 
-std::unique_ptr<action_system::ActionTuple> make_condition_tuple(Executive& executive, std::string condition,
-                                                                 std::vector<std::pair<std::string, Value>> parameters) {
+std::unique_ptr<action_system::ActionTuple> make_condition_tuple(
+    Executive& executive, std::string condition, std::vector<std::pair<std::string, Value>> parameters) {
   auto state = std::make_shared<TupleState>(TupleState{executive, condition, std::move(parameters), {}, {}});
   action_system::Signal trigger = [state](const action_system::ActionTick& tick) {
     return state->met(tick) ? 0.0 : 1.0;

@@ -46,19 +46,20 @@ const WorldObject* best_of_class(const WorldView& world, const std::string& obje
 NearestToHand::NearestToHand(std::string object_class, double radius, std::string key)
     : class_(std::move(object_class)), radius_(radius), key_(std::move(key)) {}
 
-std::string NearestToHand::describe() const {
-  return "nearest " + class_ + " to the hand within " + metres(radius_);
-}
+std::string NearestToHand::describe() const { return "nearest " + class_ + " to the hand within " + metres(radius_); }
 
 std::optional<FoundContext> NearestToHand::generate(const WorldView& world, Agent agent) const {
   std::optional<AgentState> state = world.agent(agent);
   if (!state) return std::nullopt;
   double best = 0.0;
-  const WorldObject* found = best_of_class(world, class_, [&](const WorldObject& o) -> std::optional<double> {
-    const double d = (o.position - state->hand).norm();
-    if (d > radius_) return std::nullopt;
-    return d;
-  }, best);
+  const WorldObject* found = best_of_class(
+      world, class_,
+      [&](const WorldObject& o) -> std::optional<double> {
+        const double d = (o.position - state->hand).norm();
+        if (d > radius_) return std::nullopt;
+        return d;
+      },
+      best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
                       found->id + " (" + class_ + ") " + metres(best) + " from the " + to_string(agent) + "'s hand"};
@@ -78,13 +79,16 @@ std::optional<FoundContext> PointedAt::generate(const WorldView& world, Agent ag
   if (!state || !state->pointing || state->pointing->norm() == 0.0) return std::nullopt;
   const Eigen::Vector3d direction = state->pointing->normalized();
   double best = 0.0;
-  const WorldObject* found = best_of_class(world, class_, [&](const WorldObject& o) -> std::optional<double> {
-    const Eigen::Vector3d to = o.position - state->hand;
-    if (to.norm() == 0.0) return 0.0;
-    const double angle = std::acos(std::clamp(direction.dot(to.normalized()), -1.0, 1.0));
-    if (angle > max_angle_) return std::nullopt;
-    return angle;
-  }, best);
+  const WorldObject* found = best_of_class(
+      world, class_,
+      [&](const WorldObject& o) -> std::optional<double> {
+        const Eigen::Vector3d to = o.position - state->hand;
+        if (to.norm() == 0.0) return 0.0;
+        const double angle = std::acos(std::clamp(direction.dot(to.normalized()), -1.0, 1.0));
+        if (angle > max_angle_) return std::nullopt;
+        return angle;
+      },
+      best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
                       found->id + " (" + class_ + ") pointed at by the " + to_string(agent)};
@@ -99,10 +103,13 @@ std::optional<FoundContext> WithinReach::generate(const WorldView& world, Agent 
   std::optional<AgentState> state = world.agent(agent);
   if (!state) return std::nullopt;
   double best = 0.0;
-  const WorldObject* found = best_of_class(world, class_, [&](const WorldObject& o) -> std::optional<double> {
-    if ((o.position - state->base).norm() > state->reach) return std::nullopt;
-    return (o.position - state->hand).norm();
-  }, best);
+  const WorldObject* found = best_of_class(
+      world, class_,
+      [&](const WorldObject& o) -> std::optional<double> {
+        if ((o.position - state->base).norm() > state->reach) return std::nullopt;
+        return (o.position - state->hand).norm();
+      },
+      best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
                       found->id + " (" + class_ + ") within the " + to_string(agent) + "'s reach"};

@@ -10,19 +10,26 @@ namespace selfsim::segmentable_actions {
 
 const char* to_string(ActivationState state) noexcept {
   switch (state) {
-    case ActivationState::Running: return "running";
-    case ActivationState::Succeeded: return "succeeded";
-    case ActivationState::Failed: return "failed";
+    case ActivationState::Running:
+      return "running";
+    case ActivationState::Succeeded:
+      return "succeeded";
+    case ActivationState::Failed:
+      return "failed";
   }
   return "?";
 }
 
 const char* to_string(FailureKind kind) noexcept {
   switch (kind) {
-    case FailureKind::None: return "none";
-    case FailureKind::Unachievable: return "unachievable";
-    case FailureKind::Cycle: return "cycle";
-    case FailureKind::Error: return "error";
+    case FailureKind::None:
+      return "none";
+    case FailureKind::Unachievable:
+      return "unachievable";
+    case FailureKind::Cycle:
+      return "cycle";
+    case FailureKind::Error:
+      return "error";
   }
   return "?";
 }
@@ -113,7 +120,8 @@ struct SegmentFrame {
 };
 
 struct Activation {
-  Activation(const Repertoire& r, const WorldView& w, CountingPort& p, const ExecutiveOptions& o, const std::uint64_t& t)
+  Activation(const Repertoire& r, const WorldView& w, CountingPort& p, const ExecutiveOptions& o,
+             const std::uint64_t& t)
       : repertoire(r), world(w), port(p), options(o), tick(t) {}
 
   // Callers test tracing() first, so no message is built when tracing is off.
@@ -198,7 +206,8 @@ Step ConditionFrame::step_unguarded() {
       return Step::Succeeded;
     }
     candidates = act.repertoire.segments_for(*def);
-    if (act.tracing()) act.note(label + ": not met; " + std::to_string(candidates.size()) + " action segment(s) to try");
+    if (act.tracing())
+      act.note(label + ": not met; " + std::to_string(candidates.size()) + " action segment(s) to try");
   }
   while (true) {
     if (child) {
@@ -379,15 +388,16 @@ Step SegmentFrame::step_unguarded() {
       std::shared_ptr<const Condition> condition = act.repertoire.condition(preconditions[i].condition);
       ContextScope scope;
       Context* context = nullptr;
-      if (!condition || open_for(preconditions[i], scope, context) || !condition->is_met(*context, act.world)) undone = i;
+      if (!condition || open_for(preconditions[i], scope, context) || !condition->is_met(*context, act.world))
+        undone = i;
     }
     if (undone) {
       if (++passes >= act.options.precondition_passes) {
-        return fail(FailureKind::Unachievable,
-                    name + ": precondition " + preconditions[*undone].condition + " no longer holds after " +
-                        std::to_string(passes) + " passes");
+        return fail(FailureKind::Unachievable, name + ": precondition " + preconditions[*undone].condition +
+                                                   " no longer holds after " + std::to_string(passes) + " passes");
       }
-      if (act.tracing()) act.note(name + ": precondition " + preconditions[*undone].condition + " no longer holds; again");
+      if (act.tracing())
+        act.note(name + ": precondition " + preconditions[*undone].condition + " no longer holds; again");
       pre_index = *undone;
       continue;
     }
@@ -401,7 +411,8 @@ Step SegmentFrame::step_unguarded() {
     if (const Precondition* inner = def->compound()) {
       std::shared_ptr<const Condition> condition = act.repertoire.condition(inner->condition);
       if (!condition) {
-        return fail(FailureKind::Unachievable, name + ": compound action " + inner->condition + " is not a known condition");
+        return fail(FailureKind::Unachievable,
+                    name + ": compound action " + inner->condition + " is not a known condition");
       }
       ContextScope scope;
       Context* context = nullptr;

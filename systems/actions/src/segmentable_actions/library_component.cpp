@@ -65,8 +65,8 @@ void ActionLibraryComponent::tick(TickContext& tick) {
       }
     }
     goal_activation_ = system_->executive()->activate(goal_, system_->robot_context(), std::move(parameters));
-    tick.emit("activation_started", {{"id", *goal_activation_},
-                                     {"label", system_->executive()->report(*goal_activation_).label}});
+    tick.emit("activation_started",
+              {{"id", *goal_activation_}, {"label", system_->executive()->report(*goal_activation_).label}});
   }
   for (const ActivationReport& report : system_->tick(tick.index())) {
     tick.emit("activation_finished", {{"id", report.id},

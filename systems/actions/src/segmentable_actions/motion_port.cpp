@@ -15,9 +15,12 @@ std::string MotionRequest::describe() const {
 
 const char* to_string(MotionState state) noexcept {
   switch (state) {
-    case MotionState::Running: return "running";
-    case MotionState::Succeeded: return "succeeded";
-    case MotionState::Failed: return "failed";
+    case MotionState::Running:
+      return "running";
+    case MotionState::Succeeded:
+      return "succeeded";
+    case MotionState::Failed:
+      return "failed";
   }
   return "?";
 }

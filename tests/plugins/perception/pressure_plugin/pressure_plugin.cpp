@@ -37,7 +37,7 @@ class PressurePad final : public selfsim::Component {
   explicit PressurePad(const ComponentArgs& args)
       : name_(args.name), channel_(args.params.get_string("channel")), readings_(args.params.get_json("readings")) {
     const bool numbers = readings_.is_array() && std::all_of(readings_.begin(), readings_.end(),
-                                                              [](const nlohmann::json& r) { return r.is_number(); });
+                                                             [](const nlohmann::json& r) { return r.is_number(); });
     if (!numbers) throw selfsim::Error("sensor.pressure_pad '" + name_ + "' needs 'readings' as a list of numbers");
   }
   void configure(selfsim::Setup& setup) override { out_ = setup.produce<ps::PerceptDatum>(channel_); }
@@ -81,12 +81,13 @@ class CollectionProbe final : public selfsim::Component {
 }  // namespace
 
 SELFSIM_PLUGIN(perception_test_pressure, "1.0.0") {
-  selfsim::perception_system::add_percept_kind(registrar, "percept.pressure", "pad pressure over a full scale {full: newtons > 0, default 10}",
-                             [](const std::string& name, const ps::PerceptParams& p) {
-                               const double full = p.number("full", 10.0);
-                               if (full <= 0.0) p.fail("full", "'full' must be > 0");
-                               return std::make_unique<PressurePercept>(name, full);
-                             });
+  selfsim::perception_system::add_percept_kind(registrar, "percept.pressure",
+                                               "pad pressure over a full scale {full: newtons > 0, default 10}",
+                                               [](const std::string& name, const ps::PerceptParams& p) {
+                                                 const double full = p.number("full", 10.0);
+                                                 if (full <= 0.0) p.fail("full", "'full' must be > 0");
+                                                 return std::make_unique<PressurePercept>(name, full);
+                                               });
   registrar.add<PressurePad>(
       "sensor.pressure_pad", "One PerceptDatum per tick with the next scripted pressure reading",
       {ParamSpec::Json("readings", nlohmann::json::array(), "Pressure readings (newtons), one per tick"),

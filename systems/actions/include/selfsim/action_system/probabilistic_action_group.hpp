@@ -20,13 +20,13 @@ namespace selfsim::action_system {
 
 struct ProbabilisticOptions {
   std::uint64_t seed = 1;
-  double persistence = 1.0;     // bonus of the running tuple when it starts
-  double fatigue_ticks = 200;   // ticks after which that bonus has become zero
-  double trend_gain = 5.0;      // weight of the recent change of trigger and do-until
-  double trend_smoothing = 0.3; // weight of the newest change in the trends, (0, 1]
-  double sharpness = 4.0;       // exponent: higher is closer to always taking the best
-  double floor = 0.05;          // a score at or below this is not a candidate
-  double done_threshold = 0.5;  // do-until at or above this: done
+  double persistence = 1.0;      // bonus of the running tuple when it starts
+  double fatigue_ticks = 200;    // ticks after which that bonus has become zero
+  double trend_gain = 5.0;       // weight of the recent change of trigger and do-until
+  double trend_smoothing = 0.3;  // weight of the newest change in the trends, (0, 1]
+  double sharpness = 4.0;        // exponent: higher is closer to always taking the best
+  double floor = 0.05;           // a score at or below this is not a candidate
+  double done_threshold = 0.5;   // do-until at or above this: done
 };
 
 class ProbabilisticActionGroup final : public ActionGroup {

@@ -80,9 +80,9 @@ class ActionSegment {
  public:
   struct Spec {
     std::string name;
-    std::string goal;                         // the Condition this segment is expected to make true
-    std::vector<Precondition> preconditions;  // made to hold, in order, before the action
-    std::vector<std::string> motions;         // motions it performs (the motion registry)
+    std::string goal;                                           // the Condition this segment is expected to make true
+    std::vector<Precondition> preconditions;                    // made to hold, in order, before the action
+    std::vector<std::string> motions;                           // motions it performs (the motion registry)
     std::shared_ptr<const ContextGenerator> context_generator;  // may be null
   };
 

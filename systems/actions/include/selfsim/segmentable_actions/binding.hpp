@@ -22,13 +22,13 @@ struct Binding {
   // A computed value, or nullopt with `why` filled in.
   using Compute = std::function<std::optional<Value>(const Context& parent, const WorldView& world, std::string& why)>;
 
-  std::string key;        // the key the children read
+  std::string key;  // the key the children read
   Source source = Source::Key;
-  std::string from;       // Key, Relation: the parent's key
-  std::string relation;   // Relation: the relation of the object at `from` ("lock_of")
-  Value constant;         // Constant
-  Compute compute;        // Computed
-  std::string what;       // Computed: what it computes, for messages ("the block on destination")
+  std::string from;      // Key, Relation: the parent's key
+  std::string relation;  // Relation: the relation of the object at `from` ("lock_of")
+  Value constant;        // Constant
+  Compute compute;       // Computed
+  std::string what;      // Computed: what it computes, for messages ("the block on destination")
 
   [[nodiscard]] static Binding copy(std::string key, std::string from);
   [[nodiscard]] static Binding related(std::string key, std::string from, std::string relation);

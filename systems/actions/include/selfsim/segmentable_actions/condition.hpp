@@ -24,9 +24,9 @@ class Condition {
  public:
   struct Spec {
     std::string name;
-    std::vector<std::string> parameters;      // context keys it reads, in label order
-    std::vector<std::string> segments;        // segments to try first, in order (beside those whose goal it is)
-    std::vector<Binding> child_bindings;      // the sub-context opened for each segment it runs
+    std::vector<std::string> parameters;  // context keys it reads, in label order
+    std::vector<std::string> segments;    // segments to try first, in order (beside those whose goal it is)
+    std::vector<Binding> child_bindings;  // the sub-context opened for each segment it runs
   };
 
   explicit Condition(Spec spec);

@@ -61,10 +61,10 @@ struct ActivationReport {
 };
 
 struct ExecutiveOptions {
-  bool trace = true;                 // keep ActivationReport::trace
-  std::size_t max_depth = 4096;      // conditions and segments on one path
-  int precondition_passes = 3;       // re-tries when achieving one precondition undid another
-  std::size_t kept_reports = 1000;   // reports of finished activations kept (oldest dropped)
+  bool trace = true;                // keep ActivationReport::trace
+  std::size_t max_depth = 4096;     // conditions and segments on one path
+  int precondition_passes = 3;      // re-tries when achieving one precondition undid another
+  std::size_t kept_reports = 1000;  // reports of finished activations kept (oldest dropped)
 };
 
 class Executive {

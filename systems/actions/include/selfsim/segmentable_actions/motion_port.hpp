@@ -15,11 +15,11 @@
 namespace selfsim::segmentable_actions {
 
 struct MotionRequest {
-  std::string motion;                      // the motion's name in the motor system: "push", "pick_up"
-  std::optional<ObjectRef> target;         // the object it acts on
-  std::optional<Eigen::Vector3d> position; // a place it acts at (a destination)
+  std::string motion;                                    // the motion's name in the motor system: "push", "pick_up"
+  std::optional<ObjectRef> target;                       // the object it acts on
+  std::optional<Eigen::Vector3d> position;               // a place it acts at (a destination)
   std::map<std::string, Value, std::less<>> parameters;  // anything else (a key, a style)
-  std::string requester;                   // the Action Segment that asked, for logs
+  std::string requester;                                 // the Action Segment that asked, for logs
 
   // "push on red_lock", "move_block on a to [0.3, 0.0, 0.0]", "wave".
   [[nodiscard]] std::string describe() const;

@@ -47,7 +47,7 @@ class Repertoire {
   [[nodiscard]] std::vector<std::shared_ptr<const ActionSegment>> segments_performing(const std::string& motion) const;
   [[nodiscard]] std::vector<std::string> motions() const;
 
-  [[nodiscard]] std::vector<std::string> library_names() const;  // in the order added
+  [[nodiscard]] std::vector<std::string> library_names() const;    // in the order added
   [[nodiscard]] std::vector<std::string> condition_names() const;  // sorted
   [[nodiscard]] std::vector<std::string> segment_names() const;    // sorted
   // Increases with every change, so a reader can tell that something was added.

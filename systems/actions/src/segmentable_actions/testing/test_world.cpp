@@ -30,8 +30,8 @@ WorldObject& TestWorld::add_lock(const std::string& id, const std::string& butto
 
 WorldObject& TestWorld::add_door(const std::string& id, const std::string& key, const Eigen::Vector3d& position,
                                  bool locked) {
-  return add(WorldObject{id, "door", position,
-                         {{"locked", Value{locked}}, {"open", Value{false}}, {"key_of", Value{ObjectRef{key}}}}});
+  return add(WorldObject{
+      id, "door", position, {{"locked", Value{locked}}, {"open", Value{false}}, {"key_of", Value{ObjectRef{key}}}}});
 }
 
 WorldObject& TestWorld::add_key(const std::string& id, const Eigen::Vector3d& position) {
@@ -135,7 +135,8 @@ std::optional<std::string> TestWorld::apply(const MotionRequest& request) {
       const bool on = !target->flag("on");
       target->properties["on"] = Value{on};
       for (auto& [id, object] : objects_) {
-        if (auto lock = object.relation("lock_of"); lock && lock->id == target->id) object.properties["locked"] = Value{on};
+        if (auto lock = object.relation("lock_of"); lock && lock->id == target->id)
+          object.properties["locked"] = Value{on};
       }
       return std::nullopt;
     }

@@ -18,10 +18,10 @@
 namespace selfsim::belief_system {
 
 struct BeliefSystemOptions {
-  double cull_after_s = 1.0;      // a belief not updated for this long is culled
-  std::size_t history = 64;       // collections kept per belief
-  double move_threshold = 0.05;   // metres a belief must move to report a change
-  double min_match = 0.5;         // collections whose best percept match is lower are ignored
+  double cull_after_s = 1.0;     // a belief not updated for this long is culled
+  std::size_t history = 64;      // collections kept per belief
+  double move_threshold = 0.05;  // metres a belief must move to report a change
+  double min_match = 0.5;        // collections whose best percept match is lower are ignored
 };
 
 // The current state of one belief, as published on the bus.
@@ -103,7 +103,7 @@ class BeliefSystem {
     std::optional<Eigen::Vector3d> reported_position;  // where the last "position" change put it
   };
   std::map<std::string, Entry, std::less<>> beliefs_;  // by id
-  std::map<std::string, std::uint64_t> next_number_;                     // by id stem
+  std::map<std::string, std::uint64_t> next_number_;   // by id stem
   std::uint64_t created_ = 0;
   std::uint64_t culled_ = 0;
   std::uint64_t ignored_ = 0;

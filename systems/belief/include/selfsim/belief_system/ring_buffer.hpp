@@ -21,8 +21,10 @@ class RingBuffer {
   // The slot the next element goes into: assign to it (reusing its storage) or push(value).
   T& push_slot() {
     T& slot = slots_[(begin_ + size_) % slots_.size()];
-    if (size_ < slots_.size()) ++size_;
-    else begin_ = (begin_ + 1) % slots_.size();
+    if (size_ < slots_.size())
+      ++size_;
+    else
+      begin_ = (begin_ + 1) % slots_.size();
     return slot;
   }
   void push(const T& value) { push_slot() = value; }

@@ -99,12 +99,12 @@ enum class LimitPolicy {
 };
 
 struct GuardOptions {
-  double margin = 0.005;        // m, between two links
-  double world_margin = 0.02;   // m, default for world objects that give none
+  double margin = 0.005;       // m, between two links
+  double world_margin = 0.02;  // m, default for world objects that give none
   LimitPolicy limits = LimitPolicy::Reject;
-  bool check_velocity = true;   // velocity limits over dt (submit only)
-  bool check_motion = true;     // the motion between consecutive targets (submit only)
-  double motion_tolerance = -1; // m; negative: margin / 2 (0.1 mm when the margin is 0)
+  bool check_velocity = true;                              // velocity limits over dt (submit only)
+  bool check_motion = true;                                // the motion between consecutive targets (submit only)
+  double motion_tolerance = -1;                            // m; negative: margin / 2 (0.1 mm when the margin is 0)
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // the robot's base in the world
 };
 
@@ -120,15 +120,15 @@ struct GuardDecision {
 
 // Work counters, for tests and the benchmark.
 struct GuardStats {
-  std::uint64_t narrow_phase = 0;  // GJK / EPA queries
-  std::uint64_t pairs_skipped = 0; // pairs cleared by a bound without a query
+  std::uint64_t narrow_phase = 0;   // GJK / EPA queries
+  std::uint64_t pairs_skipped = 0;  // pairs cleared by a bound without a query
   std::uint64_t motion_samples = 0;
 };
 
 // One collision body: a link's collision geometry or a world object.
 struct BodyInfo {
-  std::string name;        // the link's name
-  std::size_t link = 0;    // index into model().links()
+  std::string name;          // the link's name
+  std::size_t link = 0;      // index into model().links()
   std::size_t geometry = 0;  // index into that link's collisions
   // The body frame in the link frame (the URDF collision <origin>).
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();

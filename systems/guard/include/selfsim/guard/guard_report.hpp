@@ -12,8 +12,8 @@ namespace selfsim::guard {
 struct GuardReport {
   std::uint64_t target_sequence = 0;  // the JointTargets::sequence this answers
   bool approved = true;
-  std::string reason;                 // the verdict in words when refused ("self_collision a b")
-  Eigen::VectorXd last_safe;          // the pose the robot is held at (the last approved one)
+  std::string reason;         // the verdict in words when refused ("self_collision a b")
+  Eigen::VectorXd last_safe;  // the pose the robot is held at (the last approved one)
 };
 
 }  // namespace selfsim::guard

@@ -41,11 +41,7 @@ class GuardedCommand {
  private:
   friend class CollisionGuard;
   GuardedCommand(Eigen::VectorXd positions, Eigen::VectorXd previous, double dt, std::uint64_t sequence, bool hold)
-      : positions_(std::move(positions)),
-        previous_(std::move(previous)),
-        dt_(dt),
-        sequence_(sequence),
-        hold_(hold) {}
+      : positions_(std::move(positions)), previous_(std::move(previous)), dt_(dt), sequence_(sequence), hold_(hold) {}
 
   Eigen::VectorXd positions_;
   Eigen::VectorXd previous_;

@@ -45,7 +45,7 @@ struct BvhJoint {
   std::optional<std::size_t> parent;  // index into BvhClip::joints(); none for a root
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::vector<BvhChannel> channels;
-  std::size_t first_channel = 0;  // where this joint's values start in a frame
+  std::size_t first_channel = 0;            // where this joint's values start in a frame
   std::optional<Eigen::Vector3d> end_site;  // the End Site offset, if the joint has one
   int line = 0;                             // where the joint is declared
 

@@ -16,10 +16,10 @@
 namespace selfsim::mocap {
 
 struct FaceFrame {
-  double t = 0.0;      // the run's clock, seconds
-  std::string source;  // the component that produced it
-  std::shared_ptr<const std::vector<std::string>> names;  // one per point, e.g. "left_brow_inner"
-  std::vector<Eigen::Vector2d> points;                     // image pixels (u right, v down)
+  double t = 0.0;                                              // the run's clock, seconds
+  std::string source;                                          // the component that produced it
+  std::shared_ptr<const std::vector<std::string>> names;       // one per point, e.g. "left_brow_inner"
+  std::vector<Eigen::Vector2d> points;                         // image pixels (u right, v down)
   Eigen::Vector2d head_translation = Eigen::Vector2d::Zero();  // the face's centre in the image (px)
   double head_scale = 1.0;  // the face's size relative to its size at the reference distance
   double head_roll = 0.0;   // in-plane rotation of the face, radians (counter-clockwise in the image)

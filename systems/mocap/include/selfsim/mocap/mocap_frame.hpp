@@ -16,7 +16,7 @@
 namespace selfsim::mocap {
 
 struct MocapFrame {
-  double t = 0.0;  // the run's clock, seconds
+  double t = 0.0;      // the run's clock, seconds
   std::string source;  // the component that produced it
   std::shared_ptr<const std::vector<std::string>> channels;
   std::vector<double> values;  // one per channel: degrees for rotations, metres for positions

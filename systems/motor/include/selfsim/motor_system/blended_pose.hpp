@@ -53,11 +53,11 @@ class BlendedPose {
   std::string name_;
   std::vector<ParameterRange> ranges_;
   std::vector<BlendExample> examples_;
-  Eigen::VectorXd offset_, scale_;  // normalisation of the parameters to [0, 1]
-  Eigen::MatrixXd centres_;         // d x n, normalised
-  Eigen::MatrixXd cardinal_;        // n x (n + d + 1): weights = cardinal_ * basis(p)
-  Eigen::MatrixXd blend_;           // dof x (n + d + 1): configuration = blend_ * basis(p)
-  mutable Eigen::VectorXd scratch_; // the basis vector (not thread-safe)
+  Eigen::VectorXd offset_, scale_;   // normalisation of the parameters to [0, 1]
+  Eigen::MatrixXd centres_;          // d x n, normalised
+  Eigen::MatrixXd cardinal_;         // n x (n + d + 1): weights = cardinal_ * basis(p)
+  Eigen::MatrixXd blend_;            // dof x (n + d + 1): configuration = blend_ * basis(p)
+  mutable Eigen::VectorXd scratch_;  // the basis vector (not thread-safe)
 };
 
 }  // namespace selfsim::motor_system

@@ -20,11 +20,11 @@ struct ContactAllowance {
 };
 
 struct JointTargets {
-  std::uint64_t sequence = 0;       // increases by one per published target
-  Eigen::VectorXd positions;        // one per degree of freedom of the robot model
+  std::uint64_t sequence = 0;  // increases by one per published target
+  Eigen::VectorXd positions;   // one per degree of freedom of the robot model
   std::vector<ContactAllowance> contacts;
-  std::string movement;             // the movement being played ("" when holding)
-  std::string pose;                 // the pose it is at or heading to
+  std::string movement;  // the movement being played ("" when holding)
+  std::string pose;      // the pose it is at or heading to
 };
 
 }  // namespace selfsim::motor_system

@@ -32,11 +32,11 @@ struct sockaddr_in;
 namespace selfsim::motor_system {
 
 struct MotorServerOptions {
-  std::string bind_address = "127.0.0.1";  // IPv4
-  std::uint16_t port = 9750;               // 0: any free port (port() says which)
-  std::size_t joints = 0;                  // the joint count when there is no model
+  std::string bind_address = "127.0.0.1";          // IPv4
+  std::uint16_t port = 9750;                       // 0: any free port (port() says which)
+  std::size_t joints = 0;                          // the joint count when there is no model
   std::shared_ptr<const robot::RobotModel> model;  // joint count and position limits, if given
-  std::vector<double> initial_positions;   // empty: the model's neutral configuration, or zeros
+  std::vector<double> initial_positions;           // empty: the model's neutral configuration, or zeros
   double hold_after_s = 0.5;
   // Called on the serving thread with each applied command's sequence and positions.
   std::function<void(std::uint64_t sequence, const std::vector<double>& positions)> on_applied;
@@ -44,15 +44,15 @@ struct MotorServerOptions {
 
 // What the server counted since it started.
 struct MotorServerStats {
-  std::uint64_t received = 0;     // datagrams
-  std::uint64_t applied = 0;      // commands applied
-  std::uint64_t stale = 0;        // commands older than the last applied one (dropped)
-  std::uint64_t duplicates = 0;   // commands equal to the last applied one (dropped)
-  std::uint64_t gaps = 0;         // sequence numbers the applied commands skipped
+  std::uint64_t received = 0;    // datagrams
+  std::uint64_t applied = 0;     // commands applied
+  std::uint64_t stale = 0;       // commands older than the last applied one (dropped)
+  std::uint64_t duplicates = 0;  // commands equal to the last applied one (dropped)
+  std::uint64_t gaps = 0;        // sequence numbers the applied commands skipped
   std::uint64_t hellos = 0;
   std::uint64_t heartbeats = 0;
   std::uint64_t states_sent = 0;
-  std::uint64_t holds = 0;        // times it began holding
+  std::uint64_t holds = 0;  // times it began holding
   std::uint64_t last_applied_sequence = 0;
   bool holding = true;
   // Refused by decode(), by reason (udp::to_string(PacketError)); every reason is present.
@@ -107,8 +107,8 @@ class MotorServer {
   mutable std::mutex mutex_;  // guards everything below
   std::vector<double> positions_;
   std::vector<double> velocities_;
-  double last_command_time_ = 0.0;   // sender time of the last applied command
-  double last_applied_at_ = 0.0;     // our steady clock when it was applied
+  double last_command_time_ = 0.0;  // sender time of the last applied command
+  double last_applied_at_ = 0.0;    // our steady clock when it was applied
   std::uint64_t last_guard_sequence_ = 0;
   std::uint64_t state_sequence_ = 0;
   MotorServerStats stats_;

@@ -24,11 +24,11 @@
 namespace selfsim::motor_system {
 
 struct PlayRequest {
-  std::string name;            // a movement, or a pose to go to and hold
-  PoseParameters parameters;   // blend parameters (x, y of a push)
-  std::string target;          // the world object it acts on ("" for none): the movement's contacts touch it
-  double hold = 0.0;           // s to hold a pose request's pose
-  std::string requester;       // for events
+  std::string name;           // a movement, or a pose to go to and hold
+  PoseParameters parameters;  // blend parameters (x, y of a push)
+  std::string target;         // the world object it acts on ("" for none): the movement's contacts touch it
+  double hold = 0.0;          // s to hold a pose request's pose
+  std::string requester;      // for events
 };
 
 enum class PlayState { Queued, Running, Succeeded, Failed };

@@ -15,11 +15,11 @@ namespace selfsim::motor_system {
 
 // Where the robot is in the graph: pose view and movement view.
 struct GraphPosition {
-  std::string movement;     // the movement playing ("" when none)
-  std::size_t step = 0;     // its step (0-based) being moved toward or held
-  std::string from_pose;    // the pose it left ("" at the start of a movement: wherever it was)
-  std::string to_pose;      // the pose it is moving to or holding ("" when it holds an arbitrary pose)
-  double fraction = 1.0;    // of the way from from_pose to to_pose (1: at to_pose)
+  std::string movement;   // the movement playing ("" when none)
+  std::size_t step = 0;   // its step (0-based) being moved toward or held
+  std::string from_pose;  // the pose it left ("" at the start of a movement: wherever it was)
+  std::string to_pose;    // the pose it is moving to or holding ("" when it holds an arbitrary pose)
+  double fraction = 1.0;  // of the way from from_pose to to_pose (1: at to_pose)
 };
 
 class MovementPlayer {
@@ -54,9 +54,9 @@ class MovementPlayer {
   std::vector<MovementStep> steps_;
   std::vector<Eigen::VectorXd> targets_;  // resolved configuration of each step
   Eigen::VectorXd start_;
-  std::vector<double> durations_;         // stretched
+  std::vector<double> durations_;  // stretched
   std::size_t step_ = 0;
-  double t_ = 0.0;                        // time within the current step
+  double t_ = 0.0;  // time within the current step
   bool finished_ = false;
 };
 

@@ -52,15 +52,15 @@ struct Pose {
 };
 
 struct MovementStep {
-  std::size_t pose = 0;  // index into PoseGraph::poses()
-  double duration = 1.0; // s, to move from the previous pose to this one (at least)
-  double hold = 0.0;     // s, to stay at it afterwards
+  std::size_t pose = 0;   // index into PoseGraph::poses()
+  double duration = 1.0;  // s, to move from the previous pose to this one (at least)
+  double hold = 0.0;      // s, to stay at it afterwards
   Interpolation interpolation = Interpolation::MinimumJerk;
 };
 
 struct Movement {
   std::string name;
-  std::string zone;                     // right_arm, left_arm, torso, face, ... ("" for the whole body)
+  std::string zone;  // right_arm, left_arm, torso, face, ... ("" for the whole body)
   std::string doc;
   std::vector<std::string> parameters;  // the blend parameters its poses take, in first-use order
   std::vector<std::string> contacts;    // links allowed to touch the movement's target object

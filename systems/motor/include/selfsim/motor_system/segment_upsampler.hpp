@@ -76,11 +76,11 @@ struct UpsampledPoint {
 };
 
 struct UpsamplerCounters {
-  std::uint64_t queued = 0;          // commands accepted
-  std::uint64_t played = 0;          // segments started
-  std::uint64_t samples = 0;         // points produced
-  std::uint64_t skipped_samples = 0; // due points passed over because next() was called late
-  std::uint64_t late = 0;            // commands that came after their predecessor started without them
+  std::uint64_t queued = 0;           // commands accepted
+  std::uint64_t played = 0;           // segments started
+  std::uint64_t samples = 0;          // points produced
+  std::uint64_t skipped_samples = 0;  // due points passed over because next() was called late
+  std::uint64_t late = 0;             // commands that came after their predecessor started without them
   std::uint64_t repeated = 0;
   std::uint64_t discontinuous = 0;
   std::uint64_t wrong_size = 0;
@@ -155,8 +155,8 @@ class SegmentUpsampler {
   double speed_in_ = 0.0;
   // The last accepted command, for Repeated; and what counting late ones needs.
   std::optional<guard::GuardedCommand> last_accepted_;
-  bool tail_started_ = false;     // the last accepted command has begun playing
-  Eigen::VectorXd tail_delta_;    // its delta and duration
+  bool tail_started_ = false;   // the last accepted command has begun playing
+  Eigen::VectorXd tail_delta_;  // its delta and duration
   double tail_duration_ = 0.0;
   UpsamplerCounters counters_;
 };

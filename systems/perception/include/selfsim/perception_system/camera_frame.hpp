@@ -18,7 +18,7 @@ struct CameraFrame {
   std::string camera;  // the producing component's name
   int width = 0;
   int height = 0;
-  int channels = 3;    // 3: BGR, 8 bits per channel, rows packed without padding
+  int channels = 3;                  // 3: BGR, 8 bits per channel, rows packed without padding
   std::vector<std::uint8_t> pixels;  // width * height * channels bytes, row by row
 
   // The byte count the size and channels call for.
@@ -35,7 +35,7 @@ struct ImageDetection {
   double u = 0.0;            // centroid, pixels
   double v = 0.0;
   int x = 0, y = 0, w = 0, h = 0;  // bounding box, pixels
-  double area = 0.0;         // pixels
+  double area = 0.0;               // pixels
   bool lit = false;
 };
 

@@ -32,14 +32,14 @@ struct Hsv {
 // One reading of one thing by one sensor. Fields a sensor does not measure stay empty.
 struct PerceptDatum {
   Modality modality = Modality::Visual;
-  std::string sensor;   // the producing component's name
-  double t = 0.0;       // seconds of the run's clock when it was sensed
+  std::string sensor;                       // the producing component's name
+  double t = 0.0;                           // seconds of the run's clock when it was sensed
   std::optional<Eigen::Vector3d> position;  // metres, world frame
   std::optional<Hsv> colour;
   std::optional<bool> lit;
-  std::string object_class;  // the sensor's label, e.g. "button"; empty when unknown
-  std::string id_hint;       // a sensor-side track id, e.g. "button_1"; empty when none
-  double confidence = 1.0;   // [0, 1]
+  std::string object_class;                           // the sensor's label, e.g. "button"; empty when unknown
+  std::string id_hint;                                // a sensor-side track id, e.g. "button_1"; empty when none
+  double confidence = 1.0;                            // [0, 1]
   std::map<std::string, double, std::less<>> values;  // anything else, by name
 };
 
@@ -61,10 +61,10 @@ struct PerceptCollection {
   std::optional<Eigen::Vector3d> position;
   std::string object_class;  // set by a class or hand percept
   std::optional<Hsv> colour;
-  std::string colour_name;   // the name of the best-matching colour percept
+  std::string colour_name;  // the name of the best-matching colour percept
   double colour_match = 0.0;
   std::optional<bool> lit;
-  std::string agent;         // set by a hand percept: "human" or "robot"
+  std::string agent;  // set by a hand percept: "human" or "robot"
   std::string id_hint;
   double confidence = 1.0;
   std::map<std::string, double, std::less<>> values;

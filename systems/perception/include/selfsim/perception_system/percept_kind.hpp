@@ -22,8 +22,7 @@ inline constexpr const char* kPerceptKindPoint = "percept kind";
 // Adds the kind `name` ("percept.KIND", KIND made of letters, digits and '_') to what the
 // plugin registers. Throws selfsim::Error (so nothing of the plugin is registered) for a
 // malformed name, a name of a standard kind, or no builder.
-void add_percept_kind(PluginRegistrar& registrar, std::string name, std::string summary,
-                      PerceptFactory::Builder build);
+void add_percept_kind(PluginRegistrar& registrar, std::string name, std::string summary, PerceptFactory::Builder build);
 
 // The builder a registered percept kind carries; throws selfsim::Error if `extension` is
 // not a percept kind.

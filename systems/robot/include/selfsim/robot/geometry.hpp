@@ -53,8 +53,8 @@ struct Sphere {
 // A mesh file. `mesh` is shared between every geometry that uses the same file at the
 // same scale (see MeshCache); it is never null in a loaded RobotModel.
 struct MeshShape {
-  std::string uri;                 // as written in the URDF (package://, file:// or a path)
-  std::filesystem::path path;      // the file it resolved to
+  std::string uri;                                  // as written in the URDF (package://, file:// or a path)
+  std::filesystem::path path;                       // the file it resolved to
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // the URDF scale, already applied to `mesh`
   std::shared_ptr<const TriangleMesh> mesh;
 };
@@ -63,7 +63,7 @@ using Shape = std::variant<Box, Cylinder, Sphere, MeshShape>;
 
 // One <collision> or <visual> element of a link.
 struct Geometry {
-  std::string name;                                       // the URDF name attribute; may be empty
+  std::string name;                                          // the URDF name attribute; may be empty
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // geometry frame in the link frame
   Shape shape = Sphere{};
   std::optional<Eigen::Vector4d> color;  // visuals only: the material's rgba, if it gave one

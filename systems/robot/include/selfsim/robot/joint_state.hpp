@@ -9,9 +9,9 @@
 namespace selfsim::robot {
 
 struct JointState {
-  double time = 0.0;                 // run time of the measurement (s)
-  Eigen::VectorXd positions;         // one per degree of freedom of the robot model
-  Eigen::VectorXd velocities;        // same size; zero when the driver cannot tell
+  double time = 0.0;                   // run time of the measurement (s)
+  Eigen::VectorXd positions;           // one per degree of freedom of the robot model
+  Eigen::VectorXd velocities;          // same size; zero when the driver cannot tell
   std::uint64_t command_sequence = 0;  // the guard sequence of the last command applied
 };
 

@@ -96,8 +96,8 @@ struct Link {
 };
 
 struct LoadOptions {
-  PackagePaths package_paths;              // for package://NAME/... URIs
-  std::shared_ptr<MeshCache> mesh_cache;   // shared between loads if given; else one per load
+  PackagePaths package_paths;             // for package://NAME/... URIs
+  std::shared_ptr<MeshCache> mesh_cache;  // shared between loads if given; else one per load
 };
 
 class RobotModel {
@@ -154,8 +154,7 @@ class RobotModel {
   [[nodiscard]] Eigen::VectorXd clamp_to_limits(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   // Whether every moving joint, mimic joints included, is within its position limits
   // (widened by `tolerance`).
-  [[nodiscard]] bool within_position_limits(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                            double tolerance = 1e-9) const;
+  [[nodiscard]] bool within_position_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 1e-9) const;
   // The position of any joint (fixed: 0; mimic: from its leader).
   [[nodiscard]] double joint_position(const Eigen::Ref<const Eigen::VectorXd>& q, std::size_t joint) const;
 

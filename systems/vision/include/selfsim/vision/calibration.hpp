@@ -17,7 +17,7 @@ struct Calibration {
   int width = 0;
   int height = 0;
   cv::Matx33d camera_matrix = cv::Matx33d::eye();
-  cv::Mat distortion = cv::Mat::zeros(1, 5, CV_64F);  // k1 k2 p1 p2 [k3 ...]
+  cv::Mat distortion = cv::Mat::zeros(1, 5, CV_64F);                   // k1 k2 p1 p2 [k3 ...]
   Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // camera axes: x right, y down, z forward
 
   // The pixel a base-frame point appears at, or nothing when it is not in front of the camera.

@@ -23,7 +23,7 @@
 namespace selfsim::vision {
 
 struct RenderOptions {
-  double noise_sigma = 0.0;          // Gaussian pixel noise (grey levels, 0..255)
+  double noise_sigma = 0.0;           // Gaussian pixel noise (grey levels, 0..255)
   std::optional<cv::Rect> occlusion;  // a rectangle painted over the image (pixels)
 };
 
@@ -87,8 +87,8 @@ class OverheadRenderer {
   // from `state` (lit when on), the table and the human's hand and forearm from the
   // world's obstacles (VirtualWorld::obstacles(): "table", "human_hand", "human_forearm"),
   // the robot from its bodies (VirtualWorld::robot_bodies(), each filled as its outline,
-  // see BodyProjector, in robot_colour() with a darker rim). Painted in order of height: the table by its top, a button by
-  // its cap, a human part or a robot body by its middle.
+  // see BodyProjector, in robot_colour() with a darker rim). Painted in order of height: the table by its top, a button
+  // by its cap, a human part or a robot body by its middle.
   void render(const world::WorldState& state, const std::vector<guard::WorldObject>& obstacles,
               const std::vector<guard::WorldObject>& robot_bodies, cv::Mat& image);
   // The same without a robot.

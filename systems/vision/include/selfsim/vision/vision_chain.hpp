@@ -20,8 +20,8 @@ namespace selfsim::vision {
 // One segmentation colour. Hue in degrees [0, 360) (h_min > h_max wraps through 0),
 // saturation and value in [0, 1].
 struct ColourRange {
-  std::string name;           // "red"
-  std::string object_class;   // what its blobs are: "button" or "hand"
+  std::string name;          // "red"
+  std::string object_class;  // what its blobs are: "button" or "hand"
   double h_min = 0.0, h_max = 360.0;
   double s_min = 0.0, s_max = 1.0;
   double v_min = 0.0, v_max = 1.0;

@@ -21,12 +21,12 @@ struct HumanTruth {
   bool moving = false;          // inside the motion itself, not the pauses around it
   double motion_start = 0.0;    // when the motion starts and is planned to end (s)
   double motion_end = 0.0;
-  bool slipped = false;         // press: the hand slid off instead of pushing the cap down
-  bool contact = false;         // press: the hand is at the object (end of the descent to the lift)
-  std::string expression;       // face: the expression shown
-  std::vector<std::string> imitated_zones;  // imitate: the zones the person follows now
-  bool distraction = false;     // imitate: a movement that imitates nothing
-  bool finished = false;        // the scenario is over
+  bool slipped = false;                            // press: the hand slid off instead of pushing the cap down
+  bool contact = false;                            // press: the hand is at the object (end of the descent to the lift)
+  std::string expression;                          // face: the expression shown
+  std::vector<std::string> imitated_zones;         // imitate: the zones the person follows now
+  bool distraction = false;                        // imitate: a movement that imitates nothing
+  bool finished = false;                           // the scenario is over
   Eigen::Vector3d hand = Eigen::Vector3d::Zero();  // the palm's centre (base frame, m)
 };
 

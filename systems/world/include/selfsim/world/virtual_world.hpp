@@ -32,15 +32,15 @@ class WorldError : public Error {
 // One button as the world reports it. A press (the cap pushed down past `press_depth`)
 // toggles `on`; a locked button's cap does not move.
 struct ButtonState {
-  std::string id;                             // "blue"
-  std::string color;                          // "blue"
+  std::string id;                                 // "blue"
+  std::string color;                              // "blue"
   Eigen::Vector3d top = Eigen::Vector3d::Zero();  // centre of the cap's top at rest (base frame, m)
-  double radius = 0.0;                        // m
-  double depth = 0.0;                         // how far the cap is pushed down now (m)
+  double radius = 0.0;                            // m
+  double depth = 0.0;                             // how far the cap is pushed down now (m)
   bool on = false;
-  bool locked = false;                        // held by its lock: the cap cannot move
-  std::string locks;                          // the button this one locks when on ("" for none)
-  std::string locked_by;                      // the button that locks this one ("" for none)
+  bool locked = false;    // held by its lock: the cap cannot move
+  std::string locks;      // the button this one locks when on ("" for none)
+  std::string locked_by;  // the button that locks this one ("" for none)
 };
 
 // One part of the human (the world file names them: hand, forearm, upper_arm...).
@@ -50,11 +50,11 @@ struct HumanPartState {
 };
 
 struct WorldState {
-  double time = 0.0;            // run time of the last step (s)
+  double time = 0.0;  // run time of the last step (s)
   std::uint64_t steps = 0;
-  std::vector<ButtonState> buttons;      // ascending id
-  std::vector<HumanPartState> human;     // in the world file's order
-  Eigen::VectorXd robot_joints;          // the robot's joint positions (empty: no robot)
+  std::vector<ButtonState> buttons;   // ascending id
+  std::vector<HumanPartState> human;  // in the world file's order
+  Eigen::VectorXd robot_joints;       // the robot's joint positions (empty: no robot)
 
   [[nodiscard]] const ButtonState* button(std::string_view id) const;
 };

@@ -26,7 +26,7 @@ namespace selfsim::segmentable_actions::testing {
 class TestWorld final : public WorldView, public MotionPort {
  public:
   struct Options {
-    int motion_ticks = 3;        // ticks a motion runs before its effect
+    int motion_ticks = 3;           // ticks a motion runs before its effect
     double block_tolerance = 0.05;  // a block this close to a place occupies it
   };
   TestWorld();
