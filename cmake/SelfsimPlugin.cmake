@@ -23,6 +23,10 @@ function(selfsim_add_plugin NAME)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
   selfsim_target_warnings(${target})
+  # GCC gives vague-linkage objects of the standard library (std::piecewise_construct...)
+  # STB_GNU_UNIQUE binding, and glibc never unloads a library that first defines one: a
+  # plugin could then never be closed. Ordinary weak symbols keep plugins unloadable.
+  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)
   if(ARG_OUTPUT_DIRECTORY)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   elseif(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)

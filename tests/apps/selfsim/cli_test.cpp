@@ -48,7 +48,7 @@ TEST(Cli, VersionNamesTheAbi) {
   Result r = run("version");
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.output, HasSubstr("selfsim 0."));
-  EXPECT_THAT(r.output, HasSubstr("plugin ABI 2"));
+  EXPECT_THAT(r.output, HasSubstr("plugin ABI 3"));
 }
 
 TEST(Cli, PluginsListsTheExamplePluginWithParameters) {

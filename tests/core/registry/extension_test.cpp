@@ -74,15 +74,16 @@ TEST(RegistryExtensions, RefusesMalformedOnesAndClashesLeavingTheRegistryAsItWas
   EXPECT_THAT(commit_error(registry, "second", {type("sensor.fresh")}, {gait("sensor.pad", 1)}),
               HasSubstr("registers gait 'sensor.pad', which plugin 'first' already registered as a component type; "
                         "nothing from 'second' was registered"));
-  EXPECT_THAT(commit_error(registry, "second", {type("gait.trot")}, {}),
-              HasSubstr("registers type 'gait.trot', which plugin 'first' already registered as a gait"));
+  registry.commit(plugin("third"), nullptr, {}, {gait("motor.amble", 2)});
+  EXPECT_THAT(commit_error(registry, "second", {type("motor.amble")}, {}),
+              HasSubstr("registers type 'motor.amble', which plugin 'third' already registered as a gait"));
   EXPECT_THAT(commit_error(registry, "second", {}, {gait("gait.pace", 1), gait("gait.pace", 1)}),
               HasSubstr("registers gait 'gait.pace' twice"));
-  EXPECT_THAT(commit_error(registry, "second", {type("gait.pace")}, {gait("gait.pace", 1)}),
-              HasSubstr("registers 'gait.pace' both as a type and as a gait"));
-  EXPECT_THAT(registry.extension_names(), ElementsAre("gait.trot"));
+  EXPECT_THAT(commit_error(registry, "second", {type("motor.pace")}, {gait("motor.pace", 1)}),
+              HasSubstr("registers 'motor.pace' both as a type and as a gait"));
+  EXPECT_THAT(registry.extension_names(), ElementsAre("gait.trot", "motor.amble"));
   EXPECT_THAT(registry.type_names(), ElementsAre("sensor.pad"));
-  EXPECT_EQ(registry.plugins().size(), 1u);
+  EXPECT_EQ(registry.plugins().size(), 2u);
 }
 
 TEST(RegistryExtensions, AnExtensionIsNotAComponentType) {
