@@ -99,7 +99,7 @@ TEST(VisionChain, TellsLitFromUnlitAsTheButtonsChange) {
 }
 
 TEST(VisionChain, FindsTheHandAndFollowsIt) {
-  for (const Eigen::Vector3d hand : {Eigen::Vector3d(0.78, 0.15, 0.12), Eigen::Vector3d(0.55, 0.30, 0.12)}) {
+  for (const Eigen::Vector3d& hand : {Eigen::Vector3d(0.78, 0.15, 0.12), Eigen::Vector3d(0.55, 0.30, 0.12)}) {
     const auto calibration = vision::load_calibration(scene::calibration_path());
     vision::OverheadRenderer renderer(calibration, {3.0, std::nullopt}, 3);
     cv::Mat image;

@@ -87,8 +87,12 @@ TEST(VirtualCamera, TheVisionSeesTheWorldsButtonsAndHand) {
     const std::string name = nearest_truth(*d.position, &distance);
     EXPECT_LT(distance, 0.005) << name;
     seen.insert(name);
-    if (name == "red") EXPECT_TRUE(*d.lit);  // red starts on
-    if (name == "blue" || name == "green") EXPECT_FALSE(*d.lit);
+    if (name == "red") {
+      EXPECT_TRUE(*d.lit);  // red starts on
+    }
+    if (name == "blue" || name == "green") {
+      EXPECT_FALSE(*d.lit);
+    }
     EXPECT_EQ(d.object_class, name == "hand" ? "hand" : "button");
   }
   EXPECT_EQ(seen, (std::set<std::string>{"blue", "green", "red", "hand"}));
