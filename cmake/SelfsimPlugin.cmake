@@ -7,8 +7,10 @@
 # find_package(selfsim), in any other project.
 #
 # In the selfsim tree the plugin lands in the build's plugins/ folder, which the core
-# searches by default, and is installed beside the core's own plugins. OUTPUT_DIRECTORY
-# puts it elsewhere (test and benchmark plugins); NO_INSTALL leaves it out of the install.
+# searches by default, and is installed beside the core's own plugins; it is listed in the
+# global property SELFSIM_IN_TREE_PLUGINS (its folder: the target property
+# SELFSIM_SOURCE_DIR). OUTPUT_DIRECTORY puts it elsewhere (test and benchmark plugins);
+# NO_INSTALL leaves it out of the install.
 function(selfsim_add_plugin NAME)
   cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LINK" ${ARGN})
   if(NOT ARG_SOURCES)
@@ -31,6 +33,10 @@ function(selfsim_add_plugin NAME)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   elseif(DEFINED SELFSIM_PLUGIN_OUTPUT_DIR)
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SELFSIM_PLUGIN_OUTPUT_DIR})
+    # An in-tree plugin of the default search path: tests/apps/selfsim checks that its
+    # README has the parameter table of every type it registers.
+    set_property(GLOBAL APPEND PROPERTY SELFSIM_IN_TREE_PLUGINS ${NAME})
+    set_property(TARGET ${target} PROPERTY SELFSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
   endif()
   if(DEFINED SELFSIM_PLUGIN_INSTALL_DIR AND NOT ARG_NO_INSTALL)
     # Installed plugins find the system libraries two folders up (lib/selfsim/plugins -> lib).

@@ -1,7 +1,11 @@
 # selfsim_target_warnings(TARGET): the project's one warning set, for every target of the
 # tree (kernel, systems, apps, plugins, tests, benchmarks). SELFSIM_WERROR turns the
-# warnings into errors (cmake --preset release -DSELFSIM_WERROR=ON).
-option(SELFSIM_WERROR "Treat the project's warnings as errors" OFF)
+# warnings into errors; it is on by default where CI=true (as in .ci/run).
+set(selfsim_werror_default OFF)
+if("$ENV{CI}" STREQUAL "true")
+  set(selfsim_werror_default ON)
+endif()
+option(SELFSIM_WERROR "Treat the project's warnings as errors" ${selfsim_werror_default})
 
 function(selfsim_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic

@@ -84,26 +84,26 @@ sa::ActionLibrary blocks_library(double tolerance, double spacing, double radius
 
 class BlocksLibrary final : public sa::ActionLibraryComponent {
  public:
+  static std::vector<selfsim::ParamSpec> params() {
+    auto list = sa::ActionLibraryComponent::common_params();
+    list.push_back(
+        selfsim::ParamSpec::Double("tolerance", 0.05, "A block this near (m) a place is on it").range(0.001, 1.0));
+    list.push_back(
+        selfsim::ParamSpec::Double("spacing", 0.1, "Step (m) when looking for a free place").range(0.001, 1.0));
+    list.push_back(
+        selfsim::ParamSpec::Double("hand_radius", 0.15, "Context generator: how near the hand (m)").range(0.0, 2.0));
+    return list;
+  }
+
   explicit BlocksLibrary(const selfsim::ComponentArgs& args)
       : ActionLibraryComponent(args,
                                blocks_library(args.params.get_double("tolerance"), args.params.get_double("spacing"),
                                               args.params.get_double("hand_radius"))) {}
 };
 
-std::vector<selfsim::ParamSpec> params() {
-  auto list = sa::ActionLibraryComponent::common_params();
-  list.push_back(
-      selfsim::ParamSpec::Double("tolerance", 0.05, "A block this near (m) a place is on it").range(0.001, 1.0));
-  list.push_back(
-      selfsim::ParamSpec::Double("spacing", 0.1, "Step (m) when looking for a free place").range(0.001, 1.0));
-  list.push_back(
-      selfsim::ParamSpec::Double("hand_radius", 0.15, "Context generator: how near the hand (m)").range(0.0, 2.0));
-  return list;
-}
-
 }  // namespace
 
 SELFSIM_PLUGIN(actions_blocks, "1.0.0") {
   registrar.add<BlocksLibrary>("actions.blocks",
-                               "Block moving: block_at, block_clear, move_block (nested in a sub-context)", params());
+                               "Block moving: block_at, block_clear, move_block (nested in a sub-context)");
 }

@@ -48,21 +48,21 @@ sa::ActionLibrary buttons_library(double radius) {
 
 class ButtonsLibrary final : public sa::ActionLibraryComponent {
  public:
+  static std::vector<selfsim::ParamSpec> params() {
+    auto list = sa::ActionLibraryComponent::common_params();
+    list.push_back(selfsim::ParamSpec::Double("hand_radius", 0.15,
+                                              "Context generators: how near the hand (m) a button or lock must be")
+                       .range(0.0, 2.0));
+    return list;
+  }
+
   explicit ButtonsLibrary(const selfsim::ComponentArgs& args)
       : ActionLibraryComponent(args, buttons_library(args.params.get_double("hand_radius"))) {}
 };
-
-std::vector<selfsim::ParamSpec> params() {
-  auto list = sa::ActionLibraryComponent::common_params();
-  list.push_back(selfsim::ParamSpec::Double("hand_radius", 0.15,
-                                            "Context generators: how near the hand (m) a button or lock must be")
-                     .range(0.0, 2.0));
-  return list;
-}
 
 }  // namespace
 
 SELFSIM_PLUGIN(actions_buttons, "1.0.0") {
   registrar.add<ButtonsLibrary>("actions.buttons",
-                                "Button actions: button_on, button_unlocked, push_button, unlock_button", params());
+                                "Button actions: button_on, button_unlocked, push_button, unlock_button");
 }

@@ -49,20 +49,19 @@ sa::ActionLibrary door_library(double radius) {
 
 class DoorLibrary final : public sa::ActionLibraryComponent {
  public:
+  static std::vector<selfsim::ParamSpec> params() {
+    auto list = sa::ActionLibraryComponent::common_params();
+    list.push_back(
+        selfsim::ParamSpec::Double("hand_radius", 0.3, "Context generators: how near the hand (m)").range(0.0, 3.0));
+    return list;
+  }
+
   explicit DoorLibrary(const selfsim::ComponentArgs& args)
       : ActionLibraryComponent(args, door_library(args.params.get_double("hand_radius"))) {}
 };
 
-std::vector<selfsim::ParamSpec> params() {
-  auto list = sa::ActionLibraryComponent::common_params();
-  list.push_back(
-      selfsim::ParamSpec::Double("hand_radius", 0.3, "Context generators: how near the hand (m)").range(0.0, 3.0));
-  return list;
-}
-
 }  // namespace
 
 SELFSIM_PLUGIN(actions_door, "1.0.0") {
-  registrar.add<DoorLibrary>("actions.door", "The Door Open hierarchy: door_open, door_unlocked, holding_key",
-                             params());
+  registrar.add<DoorLibrary>("actions.door", "The Door Open hierarchy: door_open, door_unlocked, holding_key");
 }

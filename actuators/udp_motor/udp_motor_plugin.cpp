@@ -6,6 +6,5 @@ SELFSIM_PLUGIN(udp_motor, "1.0.0") {
   using selfsim::actuators::UdpMotorDriver;
   registrar.add<UdpMotorDriver>(
       "actuator.udp_motor",
-      "Sends guarded joint commands to a motor controller over UDP, upsampled within the checked segments",
-      UdpMotorDriver::params());
+      "Sends guarded joint commands to a motor controller over UDP, upsampled within the checked segments");
 }

@@ -14,6 +14,12 @@ using namespace selfsim;
 
 class VirtualRobot final : public Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::String("world", "world", "The world.virtual component the robot lives in"),
+            ParamSpec::String("commands", "motor.commands", "Channel of guarded commands (from guard.collision)"),
+            ParamSpec::String("state", "robot.joint_state", "Channel the joint state goes out on")};
+  }
+
   explicit VirtualRobot(const ComponentArgs& args)
       : args_(args),
         world_name_(args.params.get_string("world")),
@@ -21,18 +27,14 @@ class VirtualRobot final : public Component {
         state_channel_(args.params.get_string("state")) {}
 
   void configure(Setup& setup) override {
-    services_ = &setup.services();
+    world_required_ = setup.require<world::VirtualWorld>(world_name_);
     model_ = setup.services().get<robot::RobotModelCache>()->load(args_.robot, args_.name);
     commands_ = setup.consume<guard::GuardedCommand>(commands_channel_);
     state_ = setup.produce<robot::JointState>(state_channel_);
   }
 
   void start() override {
-    world_ = services_->find<world::VirtualWorld>(world_name_);
-    if (!world_) {
-      throw Error("actuator.virtual_robot '" + args_.name + "': no world.virtual component named '" + world_name_ +
-                  "' in this run (add one, or set the parameter world)");
-    }
+    world_ = world_required_.get();
     const Eigen::VectorXd& q = world_->state().robot_joints;
     if (q.size() != static_cast<Eigen::Index>(model_->dof())) {
       throw Error("actuator.virtual_robot '" + args_.name + "': the world '" + world_name_ + "' holds " +
@@ -62,7 +64,7 @@ class VirtualRobot final : public Component {
  private:
   ComponentArgs args_;
   std::string world_name_, commands_channel_, state_channel_;
-  Services* services_ = nullptr;
+  Required<world::VirtualWorld> world_required_;
   std::shared_ptr<const robot::RobotModel> model_;
   std::shared_ptr<world::VirtualWorld> world_;
   Subscriber<guard::GuardedCommand> commands_;
@@ -74,9 +76,6 @@ class VirtualRobot final : public Component {
 }  // namespace
 
 SELFSIM_PLUGIN(virtual_robot, "0.1.0") {
-  registrar.add<VirtualRobot>(
-      "actuator.virtual_robot", "Applies guarded commands to the robot in the virtual world; publishes joint state",
-      {ParamSpec::String("world", "world", "The world.virtual component the robot lives in"),
-       ParamSpec::String("commands", "motor.commands", "Channel of guarded commands (from guard.collision)"),
-       ParamSpec::String("state", "robot.joint_state", "Channel the joint state goes out on")});
+  registrar.add<VirtualRobot>("actuator.virtual_robot",
+                              "Applies guarded commands to the robot in the virtual world; publishes joint state");
 }

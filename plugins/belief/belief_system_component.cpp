@@ -66,6 +66,21 @@ nlohmann::json state_json(const bs::BeliefState& s) {
 
 class BeliefSystemComponent final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::String("input", "collections", "Channel of PerceptCollection events (from percept.tree)"),
+        ParamSpec::String("output", "beliefs", "Channel to publish the BeliefSnapshot on, every tick"),
+        ParamSpec::StringList("metrics", {"distance", "type", "id_hint"}, "Merge metrics: distance, type, id_hint"),
+        ParamSpec::Double("max_distance", 0.15, "Distance metric: farther readings never merge (metres)")
+            .range(1e-6, 1e6),
+        ParamSpec::StringList("compatible_classes", {}, "Type metric: pairs of distinct classes that may merge, A:B"),
+        ParamSpec::Double("cull_after_s", 1.0, "A belief not updated this long is culled").range(1e-6, 1e6),
+        ParamSpec::Int("history", 64, "Collections kept per belief (ring buffer)").range(1, 1e6),
+        ParamSpec::Double("move_threshold", 0.05, "Metres a belief moves before belief_changed reports it")
+            .at_least(0.0),
+        ParamSpec::Double("min_match", 0.5, "Collections whose best percept match is lower are ignored").range(0, 1)};
+  }
+
   explicit BeliefSystemComponent(const ComponentArgs& args)
       : name_(args.name),
         input_(args.params.get_string("input")),
@@ -75,7 +90,7 @@ class BeliefSystemComponent final : public selfsim::Component {
   void configure(selfsim::Setup& setup) override {
     in_ = setup.consume<ps::PerceptCollection>(input_);
     out_ = setup.produce<bs::BeliefSnapshot>(output_);
-    setup.services().put<bs::BeliefSystem>(system_, name_);
+    setup.provide<bs::BeliefSystem>(system_, name_);
   }
 
   void tick(selfsim::TickContext& tick) override {
@@ -116,16 +131,5 @@ class BeliefSystemComponent final : public selfsim::Component {
 
 SELFSIM_PLUGIN(belief, "0.1.0") {
   registrar.add<BeliefSystemComponent>(
-      "belief.system", "The Belief System: merges percept collections into beliefs with histories; culls stale ones",
-      {ParamSpec::String("input", "collections", "Channel of PerceptCollection events (from percept.tree)"),
-       ParamSpec::String("output", "beliefs", "Channel to publish the BeliefSnapshot on, every tick"),
-       ParamSpec::StringList("metrics", {"distance", "type", "id_hint"}, "Merge metrics: distance, type, id_hint"),
-       ParamSpec::Double("max_distance", 0.15, "Distance metric: farther readings never merge (metres)")
-           .range(1e-6, 1e6),
-       ParamSpec::StringList("compatible_classes", {}, "Type metric: pairs of distinct classes that may merge, A:B"),
-       ParamSpec::Double("cull_after_s", 1.0, "A belief not updated this long is culled").range(1e-6, 1e6),
-       ParamSpec::Int("history", 64, "Collections kept per belief (ring buffer)").range(1, 1e6),
-       ParamSpec::Double("move_threshold", 0.05, "Metres a belief moves before belief_changed reports it")
-           .at_least(0.0),
-       ParamSpec::Double("min_match", 0.5, "Collections whose best percept match is lower are ignored").range(0, 1)});
+      "belief.system", "The Belief System: merges percept collections into beliefs with histories; culls stale ones");
 }

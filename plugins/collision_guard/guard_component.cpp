@@ -32,6 +32,21 @@ guard::GuardOptions make_options(const Params& p) {
 
 class GuardComponent final : public Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::String("targets", "motor.targets", "Channel of the Motor System's JointTargets"),
+        ParamSpec::String("commands", "motor.commands", "Channel the guarded commands go out on (to the actuators)"),
+        ParamSpec::String("reports", "guard.reports", "Channel of the answers to each target (to the Motor System)"),
+        ParamSpec::String("state", "robot.joint_state", "Channel of the measured joint state the stream starts from"),
+        ParamSpec::String("world", "", "The world.virtual component whose objects are obstacles (\"\": none)"),
+        ParamSpec::Double("margin", 0.005, "Metres between two links below which they collide").range(0.0, 0.1),
+        ParamSpec::Double("world_margin", 0.02, "Metres to a world object that gives no margin of its own")
+            .range(0.0, 0.5),
+        ParamSpec::String("limits", "reject", "A target outside the joint limits: reject it or clamp it")
+            .one_of({"reject", "clamp"}),
+        ParamSpec::Bool("check_motion", true, "Check the motion between consecutive targets, not only each target")};
+  }
+
   explicit GuardComponent(const ComponentArgs& args)
       : args_(args),
         options_(make_options(args.params)),
@@ -42,7 +57,7 @@ class GuardComponent final : public Component {
         world_name_(args.params.get_string("world")) {}
 
   void configure(Setup& setup) override {
-    services_ = &setup.services();
+    if (!world_name_.empty()) world_required_ = setup.require<world::VirtualWorld>(world_name_);
     auto cache = setup.services().get<robot::RobotModelCache>();
     model_ = cache->load(args_.robot, args_.name);
     guard_.emplace(*model_, *setup.services().get<guard::AllowedCollisionsCache>()->allowed(model_), options_);
@@ -54,12 +69,7 @@ class GuardComponent final : public Component {
   }
 
   void start() override {
-    if (world_name_.empty()) return;
-    world_ = services_->find<world::VirtualWorld>(world_name_);
-    if (!world_) {
-      throw Error("guard.collision '" + args_.name + "': no world named '" + world_name_ +
-                  "' in this run (add a world.virtual component of that name, or set world: \"\")");
-    }
+    if (world_required_.declared()) world_ = world_required_.get();
   }
 
   void tick(TickContext& tick) override {
@@ -157,7 +167,7 @@ class GuardComponent final : public Component {
   ComponentArgs args_;
   guard::GuardOptions options_;
   std::string targets_channel_, commands_channel_, reports_channel_, state_channel_, world_name_;
-  Services* services_ = nullptr;
+  Required<world::VirtualWorld> world_required_;  // when `world` names one
   std::shared_ptr<const robot::RobotModel> model_;
   std::optional<guard::CollisionGuard> guard_;
   std::shared_ptr<world::VirtualWorld> world_;
@@ -175,16 +185,5 @@ class GuardComponent final : public Component {
 
 SELFSIM_PLUGIN(collision_guard, "0.1.0") {
   registrar.add<GuardComponent>(
-      "guard.collision", "The collision guard: checks every joint target; only its commands reach the actuators",
-      {ParamSpec::String("targets", "motor.targets", "Channel of the Motor System's JointTargets"),
-       ParamSpec::String("commands", "motor.commands", "Channel the guarded commands go out on (to the actuators)"),
-       ParamSpec::String("reports", "guard.reports", "Channel of the answers to each target (to the Motor System)"),
-       ParamSpec::String("state", "robot.joint_state", "Channel of the measured joint state the stream starts from"),
-       ParamSpec::String("world", "", "The world.virtual component whose objects are obstacles (\"\": none)"),
-       ParamSpec::Double("margin", 0.005, "Metres between two links below which they collide").range(0.0, 0.1),
-       ParamSpec::Double("world_margin", 0.02, "Metres to a world object that gives no margin of its own")
-           .range(0.0, 0.5),
-       ParamSpec::String("limits", "reject", "A target outside the joint limits: reject it or clamp it")
-           .one_of({"reject", "clamp"}),
-       ParamSpec::Bool("check_motion", true, "Check the motion between consecutive targets, not only each target")});
+      "guard.collision", "The collision guard: checks every joint target; only its commands reach the actuators");
 }

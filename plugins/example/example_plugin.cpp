@@ -14,6 +14,13 @@ using selfsim::ParamSpec;
 // sensor.example_sine: a noisy sine wave on a bus channel.
 class SineSensor final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::String("channel", "signal", "Bus channel to publish the value on"),
+            ParamSpec::Double("hz", 0.5, "Frequency in hertz").range(0.0, 1000.0),
+            ParamSpec::Double("amplitude", 1.0, "Peak value").at_least(0.0),
+            ParamSpec::Double("noise", 0.02, "Standard deviation of Gaussian noise").at_least(0.0)};
+  }
+
   explicit SineSensor(const ComponentArgs& args)
       : channel_(args.params.get_string("channel")),
         hz_(args.params.get_double("hz")),
@@ -40,6 +47,13 @@ class SineSensor final : public selfsim::Component {
 // percept.example_threshold: an event each time a signal crosses a level (with hysteresis).
 class ThresholdPercept final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::String("channel", "signal", "Bus channel to watch; publishes CHANNEL.crossings"),
+        ParamSpec::Double("level", 0.5, "The level"),
+        ParamSpec::Double("hysteresis", 0.05, "Half-width of the band that must be left to cross again").at_least(0.0)};
+  }
+
   explicit ThresholdPercept(const ComponentArgs& args)
       : channel_(args.params.get_string("channel")),
         level_(args.params.get_double("level")),
@@ -78,6 +92,11 @@ class ThresholdPercept final : public selfsim::Component {
 // and can be told to fail at a given time to demonstrate isolation and holding the pose.
 class CounterDisplay final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::String("channel", "signal.crossings", "Bus channel with the count"),
+            ParamSpec::Double("fail_at_s", -1.0, "Throw from tick() at this run time (negative: never)")};
+  }
+
   explicit CounterDisplay(const ComponentArgs& args)
       : channel_(args.params.get_string("channel")), fail_at_s_(args.params.get_double("fail_at_s")) {}
 
@@ -104,18 +123,8 @@ class CounterDisplay final : public selfsim::Component {
 }  // namespace
 
 SELFSIM_PLUGIN(example, "1.0.0") {
-  registrar.add<SineSensor>("sensor.example_sine", "A noisy sine wave published on a bus channel",
-                            {ParamSpec::String("channel", "signal", "Bus channel to publish the value on"),
-                             ParamSpec::Double("hz", 0.5, "Frequency in hertz").range(0.0, 1000.0),
-                             ParamSpec::Double("amplitude", 1.0, "Peak value").at_least(0.0),
-                             ParamSpec::Double("noise", 0.02, "Standard deviation of Gaussian noise").at_least(0.0)});
-  registrar.add<ThresholdPercept>(
-      "percept.example_threshold", "Emits threshold_crossed when a signal crosses a level",
-      {ParamSpec::String("channel", "signal", "Bus channel to watch; publishes CHANNEL.crossings"),
-       ParamSpec::Double("level", 0.5, "The level"),
-       ParamSpec::Double("hysteresis", 0.05, "Half-width of the band that must be left to cross again").at_least(0.0)});
-  registrar.add<CounterDisplay>(
-      "actuator.example_counter_display", "Shows a crossing count; can simulate a driver fault",
-      {ParamSpec::String("channel", "signal.crossings", "Bus channel with the count"),
-       ParamSpec::Double("fail_at_s", -1.0, "Throw from tick() at this run time (negative: never)")});
+  registrar.add<SineSensor>("sensor.example_sine", "A noisy sine wave published on a bus channel");
+  registrar.add<ThresholdPercept>("percept.example_threshold", "Emits threshold_crossed when a signal crosses a level");
+  registrar.add<CounterDisplay>("actuator.example_counter_display",
+                                "Shows a crossing count; can simulate a driver fault");
 }

@@ -25,6 +25,17 @@ nlohmann::json position_json(const ms::GraphPosition& p) {
 
 class PoseGraphMotor final : public Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::Path("graph", "", "The pose graph YAML (e.g. robots/leo/posegraph.yaml)").required(),
+        ParamSpec::String("targets", "motor.targets", "Channel the joint targets go out on (to the guard)"),
+        ParamSpec::String("reports", "guard.reports", "Channel of the guard's answers (a refusal fails the movement)"),
+        ParamSpec::String("state", "robot.joint_state", "Channel of the measured joint state (the start pose)"),
+        ParamSpec::Double("speed", 0.8, "Fraction of each joint's velocity limit a movement may use").range(0.01, 1.0),
+        ParamSpec::StringList("play", {}, "Movements or poses to play in order when the run starts"),
+        ParamSpec::Double("hold_s", 0.5, "How long a pose named in play is held").at_least(0.0)};
+  }
+
   explicit PoseGraphMotor(const ComponentArgs& args)
       : args_(args),
         graph_file_(args.params.get_string("graph")),
@@ -49,8 +60,9 @@ class PoseGraphMotor final : public Component {
                     graph_file_);
       }
     }
-    setup.services().put<segmentable_actions::MotionPort>(
-        std::make_shared<motor_plugin::MotorPort>(motor_, setup.services()));
+    // Targets given as objects are looked up in the run's WorldView, if it has one.
+    setup.provide<segmentable_actions::MotionPort>(
+        std::make_shared<motor_plugin::MotorPort>(motor_, setup.require_optional<segmentable_actions::WorldView>()));
     targets_ = setup.produce<ms::JointTargets>(targets_channel_);
     reports_ = setup.consume_optional<guard::GuardReport>(reports_channel_);
     state_ = setup.consume_optional<robot::JointState>(state_channel_);
@@ -127,13 +139,6 @@ class PoseGraphMotor final : public Component {
 }  // namespace
 
 SELFSIM_PLUGIN(motor, "0.1.0") {
-  registrar.add<PoseGraphMotor>(
-      "motor.pose_graph", "The Motor System: plays pose-graph movements as joint targets for the guard",
-      {ParamSpec::Path("graph", "", "The pose graph YAML (e.g. robots/leo/posegraph.yaml)").required(),
-       ParamSpec::String("targets", "motor.targets", "Channel the joint targets go out on (to the guard)"),
-       ParamSpec::String("reports", "guard.reports", "Channel of the guard's answers (a refusal fails the movement)"),
-       ParamSpec::String("state", "robot.joint_state", "Channel of the measured joint state (the start pose)"),
-       ParamSpec::Double("speed", 0.8, "Fraction of each joint's velocity limit a movement may use").range(0.01, 1.0),
-       ParamSpec::StringList("play", {}, "Movements or poses to play in order when the run starts"),
-       ParamSpec::Double("hold_s", 0.5, "How long a pose named in play is held").at_least(0.0)});
+  registrar.add<PoseGraphMotor>("motor.pose_graph",
+                                "The Motor System: plays pose-graph movements as joint targets for the guard");
 }

@@ -4,8 +4,8 @@ namespace selfsim::motor_plugin {
 
 namespace sa = segmentable_actions;
 
-MotorPort::MotorPort(std::shared_ptr<motor_system::MotorSystem> motor, Services& services)
-    : motor_(std::move(motor)), services_(services) {}
+MotorPort::MotorPort(std::shared_ptr<motor_system::MotorSystem> motor, Required<sa::WorldView> world)
+    : motor_(std::move(motor)), world_(std::move(world)) {}
 
 namespace {
 
@@ -33,7 +33,7 @@ sa::MotionId MotorPort::request(const sa::MotionRequest& request) {
   if (request.position) put_position(play.parameters, *request.position);
   if (request.target) {
     play.target = request.target->id;
-    auto world = services_.find<sa::WorldView>();
+    auto world = world_.get();
     const sa::WorldObject* object = world ? world->find(request.target->id) : nullptr;
     if (object == nullptr) {
       return motor_->reject(std::move(play), request.describe() + ": no object '" + request.target->id +

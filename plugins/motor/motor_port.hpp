@@ -17,7 +17,7 @@ namespace selfsim::motor_plugin {
 
 class MotorPort final : public segmentable_actions::MotionPort {
  public:
-  MotorPort(std::shared_ptr<motor_system::MotorSystem> motor, Services& services);
+  MotorPort(std::shared_ptr<motor_system::MotorSystem> motor, Required<segmentable_actions::WorldView> world);
 
   [[nodiscard]] segmentable_actions::MotionId request(const segmentable_actions::MotionRequest& request) override;
   [[nodiscard]] segmentable_actions::MotionStatus status(segmentable_actions::MotionId id) const override;
@@ -25,7 +25,7 @@ class MotorPort final : public segmentable_actions::MotionPort {
 
  private:
   std::shared_ptr<motor_system::MotorSystem> motor_;
-  Services& services_;
+  Required<segmentable_actions::WorldView> world_;  // optional
 };
 
 }  // namespace selfsim::motor_plugin

@@ -34,6 +34,20 @@ ps::PerceptTree build_tree(const ComponentArgs& args, const selfsim::Registry& r
 
 class PerceptTreeComponent final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::Path("file", "", "Percept tree YAML (see plugins/perception/README.md); or give 'tree'"),
+        ParamSpec::Json("tree", nullptr, "The tree inline: a list of percept nodes {kind, name, pass, children, ...}"),
+        ParamSpec::StringList("inputs", {"percepts"}, "Channels of PerceptDatum events to read"),
+        ParamSpec::String("output", "collections",
+                          "Channel to post PerceptCollection events on; PerceptionStats on OUTPUT.stats"),
+        ParamSpec::Double("stale_after_s", 1.0, "A sensor silent this long gets a sensor_stale event").range(1e-3, 1e6),
+        ParamSpec::StringList("sensors", {},
+                              "Sensors watched for staleness from the start (others from their first datum)"),
+        ParamSpec::Double("max_abs_position", 100.0, "Readings farther than this (metres, any axis) are dropped")
+            .at_least(0.0)};
+  }
+
   PerceptTreeComponent(const ComponentArgs& args, const selfsim::Registry& registry)
       : tree_(build_tree(args, registry)),
         inputs_(args.params.get_string_list("inputs")),
@@ -100,15 +114,5 @@ SELFSIM_PLUGIN(perception, "0.1.0") {
       "percept.tree",
       "The Perception System: a tree of percepts (kinds visual, mocap, face, auditory, modality, object_class, "
       "colour, lit, position, hand, and every percept kind a loaded plugin registers) read from YAML; one "
-      "PerceptCollection per datum",
-      {ParamSpec::Path("file", "", "Percept tree YAML (see plugins/perception/README.md); or give 'tree'"),
-       ParamSpec::Json("tree", nullptr, "The tree inline: a list of percept nodes {kind, name, pass, children, ...}"),
-       ParamSpec::StringList("inputs", {"percepts"}, "Channels of PerceptDatum events to read"),
-       ParamSpec::String("output", "collections",
-                         "Channel to post PerceptCollection events on; PerceptionStats on OUTPUT.stats"),
-       ParamSpec::Double("stale_after_s", 1.0, "A sensor silent this long gets a sensor_stale event").range(1e-3, 1e6),
-       ParamSpec::StringList("sensors", {},
-                             "Sensors watched for staleness from the start (others from their first datum)"),
-       ParamSpec::Double("max_abs_position", 100.0, "Readings farther than this (metres, any axis) are dropped")
-           .at_least(0.0)});
+      "PerceptCollection per datum");
 }

@@ -95,8 +95,6 @@ BulletWorld::BulletWorld(WorldFile file, std::shared_ptr<const robot::RobotModel
     bs.color = s.color;
     bs.top = s.rest_top();
     bs.radius = s.radius;
-    bs.locks = s.locks;
-    bs.locked_by = s.locked_by;
     state_.buttons.push_back(bs);
   }
   cap_depth_.assign(file_.buttons.size(), 0.0);
@@ -240,15 +238,17 @@ nlohmann::json BulletWorld::describe() const {
     objects.push_back(std::move(j));
   }
   nlohmann::json buttons = nlohmann::json::array();
-  for (const auto& b : state_.buttons) {
+  for (std::size_t i = 0; i < state_.buttons.size(); ++i) {
+    const ButtonState& b = state_.buttons[i];
+    const ButtonSpec& spec = file_.buttons[i];  // the relations are the world file's, not the interface's
     buttons.push_back({{"id", b.id},
                        {"color", b.color},
                        {"top", vec(b.top)},
                        {"radius", b.radius},
                        {"on", b.on},
                        {"locked", b.locked},
-                       {"locks", b.locks},
-                       {"locked_by", b.locked_by}});
+                       {"locks", spec.locks},
+                       {"locked_by", spec.locked_by}});
   }
   nlohmann::json out = {{"file", std::filesystem::path(file_.path).filename().string()},
                         {"description", file_.description},
@@ -296,6 +296,7 @@ void BulletWorld::step(double t, std::vector<WorldEvent>& events) {
   };
   for (const auto& e : button_events_) {
     const ButtonState& b = state_.buttons[e.button];
+    const ButtonSpec& spec = file_.buttons[e.button];
     nlohmann::json payload = {{"button", b.id}};
     switch (e.kind) {
       case ButtonEvent::Kind::Toggled:
@@ -304,13 +305,13 @@ void BulletWorld::step(double t, std::vector<WorldEvent>& events) {
         events.push_back({"button_toggled", std::move(payload)});
         break;
       case ButtonEvent::Kind::Blocked:
-        payload["locked_by"] = b.locked_by;
+        payload["locked_by"] = spec.locked_by;
         who(e.by, payload);
         events.push_back({"button_blocked", std::move(payload)});
         break;
       case ButtonEvent::Kind::LockChanged:
         payload["locked"] = e.value;
-        payload["lock"] = b.locked_by;
+        payload["lock"] = spec.locked_by;
         events.push_back({"button_lock_changed", std::move(payload)});
         break;
     }

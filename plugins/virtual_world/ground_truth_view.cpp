@@ -1,21 +1,33 @@
 #include "ground_truth_view.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace selfsim::world {
 
 namespace sa = segmentable_actions;
 
-GroundTruthView::GroundTruthView(const WorldState& state) {
-  for (const auto& b : state.buttons) {
+GroundTruthView::GroundTruthView(const WorldFile& file, const WorldState& state) {
+  if (file.buttons.size() != state.buttons.size()) {
+    throw WorldError("the ground-truth world view of '" + file.path + "' was given " +
+                     std::to_string(state.buttons.size()) + " buttons' state for the world file's " +
+                     std::to_string(file.buttons.size()) + "; make it from the world that loaded that file");
+  }
+  for (std::size_t i = 0; i < state.buttons.size(); ++i) {
+    const ButtonState& b = state.buttons[i];
+    const ButtonSpec& spec = file.buttons[i];
+    if (spec.id != b.id) {
+      throw WorldError("the ground-truth world view of '" + file.path + "' was given button '" + b.id +
+                       "' where the world file has '" + spec.id + "'; make it from the world that loaded that file");
+    }
     sa::WorldObject o;
     o.id = b.id;
-    o.object_class = b.locks.empty() ? "button" : "lock";
+    o.object_class = spec.locks.empty() ? "button" : "lock";
     o.position = b.top - Eigen::Vector3d(0, 0, b.depth);
     o.properties.emplace("lit", Value{b.on});
     o.properties.emplace("locked", Value{b.locked});
     o.properties.emplace("color", Value{b.color});
-    if (!b.locked_by.empty()) o.properties.emplace("lock_of", Value{ObjectRef{b.locked_by}});
+    if (!spec.locked_by.empty()) o.properties.emplace("lock_of", Value{ObjectRef{spec.locked_by}});
     objects_.push_back(std::move(o));
   }
 }

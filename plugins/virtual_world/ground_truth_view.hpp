@@ -4,7 +4,9 @@
 // class "lock" if it locks another button and "button" otherwise, position = the centre
 // of its cap's top now, properties lit (bool: on), locked (bool), color (string) and,
 // for a button with a lock, lock_of (ObjectRef to the lock) — the names
-// actions/buttons/buttons_library.cpp reads. Agents are given by the component each step.
+// actions/buttons/buttons_library.cpp reads. Which button locks which comes from the world
+// file (the interface's ButtonState does not carry it); the rest from the WorldState.
+// Agents are given by the component each step.
 #pragma once
 
 #include <optional>
@@ -12,13 +14,16 @@
 
 #include "selfsim/segmentable_actions/world_view.hpp"
 #include "selfsim/world/virtual_world.hpp"
+#include "world_file.hpp"
 
 namespace selfsim::world {
 
 class GroundTruthView final : public segmentable_actions::WorldView {
  public:
-  // One object per button of `state` (ascending id, as WorldState keeps them).
-  explicit GroundTruthView(const WorldState& state);
+  // One object per button of `state` (ascending id, as WorldState keeps them), with the
+  // locks of `file`, whose buttons are the same in the same order (BulletWorld's file()).
+  // Throws WorldError when they are not.
+  GroundTruthView(const WorldFile& file, const WorldState& state);
 
   // Copies the buttons' state and the agents; allocates nothing once made.
   void update(const WorldState& state, const std::optional<segmentable_actions::AgentState>& robot,

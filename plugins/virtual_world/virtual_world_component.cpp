@@ -1,7 +1,7 @@
 // world.virtual: the virtual world as a component (stage sense). It reads its world file
 // when made, builds the Bullet scene with the config's robot when configured (refusing
-// overlapping objects), shares itself as the world::VirtualWorld service named after the
-// component (and, with world_view, a ground-truth segmentable_actions::WorldView), and
+// overlapping objects), provides itself as the world::VirtualWorld service named after
+// the component (and, with world_view, a ground-truth segmentable_actions::WorldView), and
 // each tick steps the world, emits its events and publishes its WorldState.
 #include <memory>
 #include <optional>
@@ -22,6 +22,24 @@ using selfsim::ParamSpec;
 
 class VirtualWorldComponent final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::Path("file", "",
+                        "The world file (configs/worlds/*.yaml): table, buttons, human, robot's initial joints")
+            .required(),
+        ParamSpec::String("state", "world.state", "Channel to publish the world::WorldState on, every tick"),
+        ParamSpec::Bool("robot", true, "Put the robot of the config's robot: block in the world"),
+        ParamSpec::Bool("world_view", false,
+                        "Also share a ground-truth segmentable_actions::WorldView (unnamed) for action libraries"),
+        ParamSpec::String("robot_hand", "right_fingertip", "world_view: the link that is the robot's hand"),
+        ParamSpec::String("robot_base", "right_shoulder_pitch_link",
+                          "world_view: the link that is the robot's base (its shoulder)"),
+        ParamSpec::Double("reach", 0.6, "world_view: how far (m) each agent reaches from its base").range(0.0, 10.0),
+        ParamSpec::String("follow", "",
+                          "A robot::JointState channel the world's robot follows (a real driver's measured joints; "
+                          "\"\": only set_robot_joints, as actuator.virtual_robot does)")};
+  }
+
   explicit VirtualWorldComponent(const selfsim::ComponentArgs& args)
       : name_(args.name),
         robot_ref_(args.robot),
@@ -56,12 +74,12 @@ class VirtualWorldComponent final : public selfsim::Component {
         throw w::WorldError("world.virtual '" + name_ + "': follow needs the robot in the world (robot: true)");
       follow_ = setup.consume<selfsim::robot::JointState>(follow_channel_);
     }
-    setup.services().put<w::VirtualWorld>(world_, name_);
+    setup.provide<w::VirtualWorld>(world_, name_);
     if (with_view_) {
-      view_ = std::make_shared<w::GroundTruthView>(world_->state());
+      view_ = std::make_shared<w::GroundTruthView>(world_->file(), world_->state());
       view_->update(world_->state(), robot_agent(), human_agent());
       try {
-        setup.services().put<sa::WorldView>(view_);
+        setup.provide<sa::WorldView>(view_);
       } catch (const selfsim::Error&) {
         throw w::WorldError("world.virtual '" + name_ +
                             "' cannot share its world view: another component already shares the "
@@ -142,19 +160,5 @@ SELFSIM_PLUGIN(virtual_world, "0.1.0") {
   registrar.add<VirtualWorldComponent>(
       "world.virtual",
       "The virtual world: a Bullet scene of a table, buttons (a lockable one and its lock), the robot and the human's "
-      "hand and arm; a fingertip pushed into a button toggles it",
-      {ParamSpec::Path("file", "",
-                       "The world file (configs/worlds/*.yaml): table, buttons, human, robot's initial joints")
-           .required(),
-       ParamSpec::String("state", "world.state", "Channel to publish the world::WorldState on, every tick"),
-       ParamSpec::Bool("robot", true, "Put the robot of the config's robot: block in the world"),
-       ParamSpec::Bool("world_view", false,
-                       "Also share a ground-truth segmentable_actions::WorldView (unnamed) for action libraries"),
-       ParamSpec::String("robot_hand", "right_fingertip", "world_view: the link that is the robot's hand"),
-       ParamSpec::String("robot_base", "right_shoulder_pitch_link",
-                         "world_view: the link that is the robot's base (its shoulder)"),
-       ParamSpec::Double("reach", 0.6, "world_view: how far (m) each agent reaches from its base").range(0.0, 10.0),
-       ParamSpec::String("follow", "",
-                         "A robot::JointState channel the world's robot follows (a real driver's measured joints; "
-                         "\"\": only set_robot_joints, as actuator.virtual_robot does)")});
+      "hand and arm; a fingertip pushed into a button toggles it");
 }

@@ -52,6 +52,21 @@ std::vector<vision::ColourRange> colours_from(const nlohmann::json& j, const std
 
 class VisionComponent final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
+                .required(),
+            ParamSpec::String("input", "camera.image", "Channel of CameraFrame values to read"),
+            ParamSpec::String("output", "percepts", "Channel to post PerceptDatum events on (percept.tree's input)"),
+            ParamSpec::String("detections", "vision.detections", "Channel to publish each frame's pixel detections on"),
+            ParamSpec::Json("colours", nullptr,
+                            "Segmentation colours [{name, class, h: [deg, deg], s: [0-1, 0-1], v: [0-1, 0-1]}]; "
+                            "null: red, green, blue buttons and the skin-coloured hand"),
+            ParamSpec::Double("min_area_px", 40.0, "Blobs smaller than this (pixels) are ignored").at_least(1.0),
+            ParamSpec::Double("lit_value", 0.75, "A button whose mean HSV value is above this is lit").range(0.0, 1.0),
+            ParamSpec::Double("button_plane_z", 0.03, "Height of the buttons' caps in the base frame (m)"),
+            ParamSpec::Double("hand_plane_z", 0.135, "Height of the back of the hand in the base frame (m)")};
+  }
+
   explicit VisionComponent(const ComponentArgs& args)
       : name_(args.name),
         input_(args.params.get_string("input")),
@@ -116,17 +131,5 @@ class VisionComponent final : public selfsim::Component {
 SELFSIM_PLUGIN(vision, "0.1.0") {
   registrar.add<VisionComponent>(
       "percept.vision",
-      "OpenCV colour segmentation of camera frames into button and hand percept data on the table plane",
-      {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
-           .required(),
-       ParamSpec::String("input", "camera.image", "Channel of CameraFrame values to read"),
-       ParamSpec::String("output", "percepts", "Channel to post PerceptDatum events on (percept.tree's input)"),
-       ParamSpec::String("detections", "vision.detections", "Channel to publish each frame's pixel detections on"),
-       ParamSpec::Json("colours", nullptr,
-                       "Segmentation colours [{name, class, h: [deg, deg], s: [0-1, 0-1], v: [0-1, 0-1]}]; "
-                       "null: red, green, blue buttons and the skin-coloured hand"),
-       ParamSpec::Double("min_area_px", 40.0, "Blobs smaller than this (pixels) are ignored").at_least(1.0),
-       ParamSpec::Double("lit_value", 0.75, "A button whose mean HSV value is above this is lit").range(0.0, 1.0),
-       ParamSpec::Double("button_plane_z", 0.03, "Height of the buttons' caps in the base frame (m)"),
-       ParamSpec::Double("hand_plane_z", 0.135, "Height of the back of the hand in the base frame (m)")});
+      "OpenCV colour segmentation of camera frames into button and hand percept data on the table plane");
 }

@@ -5,9 +5,7 @@
 SELFSIM_PLUGIN(bvh, "1.0.0") {
   using selfsim::sensors::BvhFileSensor;
   using selfsim::sensors::BvhStreamSensor;
-  registrar.add<BvhFileSensor>("sensor.bvh_file", "Plays a BVH motion-capture file as suit readings",
-                               BvhFileSensor::params());
+  registrar.add<BvhFileSensor>("sensor.bvh_file", "Plays a BVH motion-capture file as suit readings");
   registrar.add<BvhStreamSensor>("sensor.bvh_stream",
-                                 "Reads BVH frames over TCP (header, then one frame per line) as suit readings",
-                                 BvhStreamSensor::params());
+                                 "Reads BVH frames over TCP (header, then one frame per line) as suit readings");
 }

@@ -20,6 +20,16 @@ using selfsim::ParamSpec;
 
 class OpenCvCamera final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
+                .required(),
+            ParamSpec::Int("device", -1, "Camera device number (e.g. 0 for /dev/video0); -1: read 'file'").at_least(-1),
+            ParamSpec::Path("file", "", "A video file to read instead of a device"),
+            ParamSpec::Bool("loop", false, "Video file: start again at the end (otherwise camera_ended, then nothing)"),
+            ParamSpec::String("channel", "camera.image", "Channel to publish each CameraFrame on"),
+            ParamSpec::Int("rate_divisor", 1, "Read a frame every Nth tick").range(1, 1e6)};
+  }
+
   explicit OpenCvCamera(const ComponentArgs& args)
       : name_(args.name),
         device_(args.params.get_int("device")),
@@ -111,12 +121,5 @@ class OpenCvCamera final : public selfsim::Component {
 SELFSIM_PLUGIN(opencv_camera, "0.1.0") {
   registrar.add<OpenCvCamera>(
       "sensor.opencv_camera",
-      "A camera device or a video file through cv::VideoCapture, as CameraFrame values for percept.vision",
-      {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
-           .required(),
-       ParamSpec::Int("device", -1, "Camera device number (e.g. 0 for /dev/video0); -1: read 'file'").at_least(-1),
-       ParamSpec::Path("file", "", "A video file to read instead of a device"),
-       ParamSpec::Bool("loop", false, "Video file: start again at the end (otherwise camera_ended, then nothing)"),
-       ParamSpec::String("channel", "camera.image", "Channel to publish each CameraFrame on"),
-       ParamSpec::Int("rate_divisor", 1, "Read a frame every Nth tick").range(1, 1e6)});
+      "A camera device or a video file through cv::VideoCapture, as CameraFrame values for percept.vision");
 }

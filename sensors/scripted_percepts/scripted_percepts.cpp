@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/perception_system/percept_datum.hpp"
 #include "selfsim/plugin/plugin.hpp"
 
@@ -43,32 +44,42 @@ struct Timed {
   bool done = false;
 };
 
+// The scenario file. Every problem in it is collected with its file:line:column
+// (YamlReader) and thrown at once as one InputError.
 class Scenario {
  public:
-  explicit Scenario(const std::string& path) : file_(path) {
+  explicit Scenario(const std::string& path) : r_(path) {
     YAML::Node root;
     try {
       root = YAML::LoadFile(path);
     } catch (const YAML::BadFile&) {
       throw InputError(SourceLocation{path, 0, 0}, "scenario file cannot be read");
     } catch (const YAML::Exception& e) {
-      throw InputError(at(e.mark), "is not valid YAML: " + e.msg);
+      throw InputError(r_.at(e.mark), "is not valid YAML: " + e.msg);
     }
-    try {
-      if (!root.IsMap()) throw InputError(at(root.Mark()), "a scenario is a mapping with 'objects'");
-      for (const auto& kv : root) {
-        const auto key = kv.first.as<std::string>();
-        if (key != "objects" && key != "changes" && key != "glitches" && key != "gaps") {
-          throw InputError(at(kv.first.Mark()), "unknown key '" + key + "'; expected objects, changes, glitches, gaps");
-        }
-      }
-      for (const auto& o : root["objects"]) objects.push_back(object(o));
-      for (const auto& c : root["changes"]) changes.push_back(timed(c));
-      for (const auto& g : root["glitches"]) glitches.push_back(timed(g));
-      for (const auto& g : root["gaps"]) gaps.emplace_back(number(g, "from"), number(g, "until"));
-    } catch (const YAML::Exception& e) {
-      throw InputError(at(e.mark), e.msg);
+    if (!root.IsMap()) r_.stop(root, "a scenario is a mapping with 'objects'");
+    r_.check_map(root, "the scenario", {"objects", "changes", "glitches", "gaps"});
+    const auto objects_list = list(root, "objects");
+    for (std::size_t i = 0; i < objects_list.size(); ++i) {
+      if (auto o = object(objects_list[i], i)) objects.push_back(std::move(*o));
     }
+    const auto changes_list = list(root, "changes");
+    for (std::size_t i = 0; i < changes_list.size(); ++i) {
+      if (auto c = timed(changes_list[i], "change " + std::to_string(i + 1))) changes.push_back(std::move(*c));
+    }
+    const auto glitches_list = list(root, "glitches");
+    for (std::size_t i = 0; i < glitches_list.size(); ++i) {
+      if (auto g = timed(glitches_list[i], "glitch " + std::to_string(i + 1))) glitches.push_back(std::move(*g));
+    }
+    const auto gaps_list = list(root, "gaps");
+    for (std::size_t i = 0; i < gaps_list.size(); ++i) {
+      const std::string what = "gap " + std::to_string(i + 1);
+      if (!r_.check_map(gaps_list[i], what, {"from", "until"})) continue;
+      const auto from = number(gaps_list[i], "from", what, true);
+      const auto until = number(gaps_list[i], "until", what, true);
+      if (from && until) gaps.emplace_back(*from, *until);
+    }
+    r_.throw_if_problems();
   }
 
   std::vector<Object> objects;
@@ -77,56 +88,131 @@ class Scenario {
   std::vector<std::pair<double, double>> gaps;
 
  private:
-  SourceLocation at(const YAML::Mark& m) const {
-    return SourceLocation{file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1};
-  }
-  double number(const YAML::Node& n, const char* key) const {
-    if (!n[key]) throw InputError(at(n.Mark()), std::string("needs '") + key + "'");
-    return n[key].as<double>();
-  }
-  Eigen::Vector3d vec(const YAML::Node& n, std::size_t size = 3) const {
-    if (!n.IsSequence() || n.size() != size) {
-      throw InputError(at(n.Mark()), "must be a list of " + std::to_string(size) + " numbers");
+  // The entries of an optional top-level list.
+  std::vector<YAML::Node> list(const YAML::Node& root, const std::string& key) {
+    std::vector<YAML::Node> out;
+    const YAML::Node node = selfsim::YamlReader::field(root, key);
+    if (!node.IsDefined()) return out;
+    if (!node.IsSequence()) {
+      r_.problem(node, "'" + key + "' must be a list" + selfsim::YamlReader::found(node));
+      return out;
     }
+    for (const auto& item : node) out.push_back(item);
+    return out;
+  }
+  // A number, NaN and infinities included: a glitch is a bad reading on purpose.
+  std::optional<double> number(const YAML::Node& map, const std::string& key, const std::string& what,
+                               bool required = false) {
+    const YAML::Node node = selfsim::YamlReader::field(map, key);
+    if (!node.IsDefined()) {
+      if (required) r_.problem(map, what + " needs '" + key + "'");
+      return std::nullopt;
+    }
+    double value = 0.0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
+      r_.problem(node, "'" + key + "' of " + what + " must be a number" + selfsim::YamlReader::found(node));
+      return std::nullopt;
+    }
+    return value;
+  }
+  std::optional<Eigen::Vector3d> triple(const YAML::Node& map, const std::string& key, const std::string& what,
+                                        const std::string& form) {
+    const YAML::Node node = selfsim::YamlReader::field(map, key);
+    if (!node.IsDefined()) return std::nullopt;
     Eigen::Vector3d v;
-    for (std::size_t i = 0; i < size; ++i) v[static_cast<Eigen::Index>(i)] = n[i].as<double>();
+    bool ok = node.IsSequence() && node.size() == 3;
+    for (std::size_t i = 0; ok && i < 3; ++i) {
+      ok = node[i].IsScalar() && YAML::convert<double>::decode(node[i], v[static_cast<Eigen::Index>(i)]);
+    }
+    if (!ok) {
+      r_.problem(node,
+                 "'" + key + "' of " + what + " must be three numbers " + form + selfsim::YamlReader::found(node));
+      return std::nullopt;
+    }
     return v;
   }
-  Fields fields(const YAML::Node& n) const {
-    Fields f;
-    if (n["position"]) f.position = vec(n["position"]);
-    if (n["colour"]) {
-      const Eigen::Vector3d hsv = vec(n["colour"]);
-      f.colour = ps::Hsv{hsv[0], hsv[1], hsv[2]};
+  std::optional<bool> flag(const YAML::Node& map, const std::string& key, const std::string& what) {
+    const YAML::Node node = selfsim::YamlReader::field(map, key);
+    if (!node.IsDefined()) return std::nullopt;
+    bool value = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+      r_.problem(node, "'" + key + "' of " + what + " must be true or false" + selfsim::YamlReader::found(node));
+      return std::nullopt;
     }
-    if (n["lit"]) f.lit = n["lit"].as<bool>();
-    if (n["class"]) f.object_class = n["class"].as<std::string>();
-    if (n["confidence"]) f.confidence = n["confidence"].as<double>();
-    if (n["visible"]) f.visible = n["visible"].as<bool>();
+    return value;
+  }
+  std::optional<std::string> text(const YAML::Node& map, const std::string& key, const std::string& what) {
+    const YAML::Node node = selfsim::YamlReader::field(map, key);
+    std::string value;
+    if (!node.IsDefined() || !r_.string(node, key, what, value)) return std::nullopt;
+    return value;
+  }
+  Fields fields(const YAML::Node& n, const std::string& what) {
+    Fields f;
+    f.position = triple(n, "position", what, "[x, y, z]");
+    if (const auto hsv = triple(n, "colour", what, "[h, s, v]")) f.colour = ps::Hsv{(*hsv)[0], (*hsv)[1], (*hsv)[2]};
+    f.lit = flag(n, "lit", what);
+    f.object_class = text(n, "class", what);
+    f.confidence = number(n, "confidence", what);
+    f.visible = flag(n, "visible", what);
     return f;
   }
-  std::size_t object_index(const YAML::Node& n) const {
-    const auto id = n["object"] ? n["object"].as<std::string>() : std::string();
+  std::optional<std::size_t> object_index(const YAML::Node& n, const std::string& what) {
+    const auto id = text(n, "object", what);
+    if (!id) {
+      if (!selfsim::YamlReader::field(n, "object").IsDefined()) {
+        r_.problem(n, what + " needs 'object' (an object's id)");
+      }
+      return std::nullopt;
+    }
+    std::vector<std::string> ids;
     for (std::size_t i = 0; i < objects.size(); ++i) {
-      if (objects[i].id == id) return i;
+      if (objects[i].id == *id) return i;
+      ids.push_back(objects[i].id);
     }
-    throw InputError(at(n.Mark()), "names no object of the scenario ('" + id + "')");
+    std::string sentence = what + " names no object of the scenario ('" + *id + "')";
+    if (auto near = selfsim::nearest_name(*id, ids)) sentence += " (did you mean '" + *near + "'?)";
+    r_.problem(n["object"], sentence);
+    return std::nullopt;
   }
-  Timed timed(const YAML::Node& n) const { return Timed{number(n, "t"), object_index(n), fields(n), false}; }
-  Object object(const YAML::Node& n) const {
-    Object o;
-    if (!n["id"]) throw InputError(at(n.Mark()), "an object needs an 'id'");
-    o.id = n["id"].as<std::string>();
-    o.datum.id_hint = o.id;
-    if (n["modality"]) {
-      auto m = ps::modality_from_string(n["modality"].as<std::string>());
-      if (!m)
-        throw InputError(at(n["modality"].Mark()), "unknown modality; modalities are visual, mocap, face, auditory");
-      o.datum.modality = *m;
+  std::optional<Timed> timed(const YAML::Node& n, const std::string& what) {
+    if (!r_.check_map(n, what, {"t", "object", "position", "colour", "lit", "class", "confidence", "visible"})) {
+      return std::nullopt;
     }
-    if (n["from"]) o.from = n["from"].as<double>();
-    if (n["until"]) o.until = n["until"].as<double>();
-    apply(o, fields(n));
+    const auto t = number(n, "t", what, true);
+    const auto index = object_index(n, what);
+    Fields f = fields(n, what);
+    if (!t || !index) return std::nullopt;
+    return Timed{*t, *index, std::move(f), false};
+  }
+  std::optional<Object> object(const YAML::Node& n, std::size_t index) {
+    std::string what = "object " + std::to_string(index + 1);
+    if (!n.IsMap()) {
+      r_.problem(n, what + " must be a mapping (key: value)");
+      return std::nullopt;
+    }
+    const auto id = text(n, "id", what);
+    if (id) what = "object '" + *id + "'";
+    r_.check_map(n, what,
+                 {"id", "class", "position", "colour", "lit", "confidence", "modality", "from", "until", "visible"});
+    if (!id) {
+      if (!selfsim::YamlReader::field(n, "id").IsDefined()) r_.problem(n, "an object needs an 'id'");
+      return std::nullopt;
+    }
+    Object o;
+    o.id = *id;
+    o.datum.id_hint = o.id;
+    if (const auto name = text(n, "modality", what)) {
+      if (auto m = ps::modality_from_string(*name)) {
+        o.datum.modality = *m;
+      } else {
+        r_.problem(n["modality"], "unknown modality '" + *name + "' of " + what +
+                                      "; modalities are visual, mocap, face, auditory, other");
+      }
+    }
+    if (const auto from = number(n, "from", what)) o.from = *from;
+    if (const auto until = number(n, "until", what)) o.until = *until;
+    apply(o, fields(n, what));
     return o;
   }
 
@@ -141,11 +227,18 @@ class Scenario {
   }
 
  private:
-  std::string file_;
+  selfsim::YamlReader r_;
 };
 
 class ScriptedPercepts final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {ParamSpec::Path("scenario", "", "The scenario YAML (see sensors/scripted_percepts/README.md)").required(),
+            ParamSpec::String("channel", "percepts", "Channel to post PerceptDatum events on"),
+            ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian noise on positions (metres)")
+                .at_least(0.0)};
+  }
+
   explicit ScriptedPercepts(const ComponentArgs& args)
       : name_(args.name),
         channel_(args.params.get_string("channel")),
@@ -204,9 +297,5 @@ class ScriptedPercepts final : public selfsim::Component {
 SELFSIM_PLUGIN(scripted_percepts, "0.1.0") {
   registrar.add<ScriptedPercepts>(
       "sensor.scripted_percepts",
-      "Plays a YAML scenario of objects (changes at times, gaps, NaN glitches) as PerceptDatum events",
-      {ParamSpec::Path("scenario", "", "The scenario YAML (see sensors/scripted_percepts/README.md)").required(),
-       ParamSpec::String("channel", "percepts", "Channel to post PerceptDatum events on"),
-       ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian noise on positions (metres)")
-           .at_least(0.0)});
+      "Plays a YAML scenario of objects (changes at times, gaps, NaN glitches) as PerceptDatum events");
 }

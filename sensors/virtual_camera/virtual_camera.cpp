@@ -34,6 +34,27 @@ std::optional<cv::Rect> occlusion_from(const nlohmann::json& j, const std::strin
 
 class VirtualCamera final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
+            .required(),
+        ParamSpec::String("world", "world", "The world.virtual component to look at"),
+        ParamSpec::String("channel", "camera.image", "Channel to publish each CameraFrame on"),
+        ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian pixel noise (grey levels)")
+            .range(0, 100),
+        ParamSpec::Json("occlusion", nullptr,
+                        "null, or a rectangle [x, y, width, height] (pixels) painted over the image"),
+        ParamSpec::Int("rate_divisor", 1, "Render every Nth tick").range(1, 1e6),
+        ParamSpec::Bool("robot", true,
+                        "Draw the robot's links (VirtualWorld::robot_bodies()), which hide what is below them; "
+                        "false: the world as if the robot were not there"),
+        ParamSpec::Bool("ground_truth", false,
+                        "Skip rendering: post the PerceptDatum events the vision chain would give on percepts_channel"),
+        ParamSpec::String("percepts_channel", "percepts", "Ground-truth mode: channel of the PerceptDatum events"),
+        ParamSpec::Double("button_plane_z", 0.03, "Ground-truth mode: the buttons' cap height, as percept.vision's"),
+        ParamSpec::Double("hand_plane_z", 0.135, "Ground-truth mode: the hand's back height, as percept.vision's")};
+  }
+
   explicit VirtualCamera(const ComponentArgs& args)
       : name_(args.name),
         world_name_(args.params.get_string("world")),
@@ -51,7 +72,7 @@ class VirtualCamera final : public selfsim::Component {
   }
 
   void configure(selfsim::Setup& setup) override {
-    services_ = &setup.services();
+    world_required_ = setup.require<selfsim::world::VirtualWorld>(world_name_);
     if (ground_truth_) {
       percepts_out_ = setup.produce<ps::PerceptDatum>(percepts_channel_);
     } else {
@@ -59,13 +80,7 @@ class VirtualCamera final : public selfsim::Component {
     }
   }
 
-  void start() override {
-    world_ = services_->find<selfsim::world::VirtualWorld>(world_name_);
-    if (!world_) {
-      throw selfsim::Error("sensor.virtual_camera '" + name_ + "': no world.virtual component named '" + world_name_ +
-                           "' in this run (add one, or set the parameter world)");
-    }
-  }
+  void start() override { world_ = world_required_.get(); }
 
   void tick(selfsim::TickContext& tick) override {
     if (tick.index() % rate_divisor_ != 0) return;
@@ -93,7 +108,7 @@ class VirtualCamera final : public selfsim::Component {
   bool draw_robot_;
   vision::OverheadRenderer renderer_;
   vision::VisionOptions vision_options_;
-  selfsim::Services* services_ = nullptr;
+  selfsim::Required<selfsim::world::VirtualWorld> world_required_;
   std::shared_ptr<selfsim::world::VirtualWorld> world_;
   selfsim::Publisher<ps::CameraFrame> frames_out_;
   selfsim::Publisher<ps::PerceptDatum> percepts_out_;
@@ -105,21 +120,5 @@ class VirtualCamera final : public selfsim::Component {
 SELFSIM_PLUGIN(virtual_camera, "0.1.0") {
   registrar.add<VirtualCamera>(
       "sensor.virtual_camera",
-      "Renders the virtual world from a calibrated overhead camera (OpenCV), or posts its ground truth",
-      {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
-           .required(),
-       ParamSpec::String("world", "world", "The world.virtual component to look at"),
-       ParamSpec::String("channel", "camera.image", "Channel to publish each CameraFrame on"),
-       ParamSpec::Double("noise", 0.0, "Standard deviation of seeded Gaussian pixel noise (grey levels)").range(0, 100),
-       ParamSpec::Json("occlusion", nullptr,
-                       "null, or a rectangle [x, y, width, height] (pixels) painted over the image"),
-       ParamSpec::Int("rate_divisor", 1, "Render every Nth tick").range(1, 1e6),
-       ParamSpec::Bool("robot", true,
-                       "Draw the robot's links (VirtualWorld::robot_bodies()), which hide what is below them; "
-                       "false: the world as if the robot were not there"),
-       ParamSpec::Bool("ground_truth", false,
-                       "Skip rendering: post the PerceptDatum events the vision chain would give on percepts_channel"),
-       ParamSpec::String("percepts_channel", "percepts", "Ground-truth mode: channel of the PerceptDatum events"),
-       ParamSpec::Double("button_plane_z", 0.03, "Ground-truth mode: the buttons' cap height, as percept.vision's"),
-       ParamSpec::Double("hand_plane_z", 0.135, "Ground-truth mode: the hand's back height, as percept.vision's")});
+      "Renders the virtual world from a calibrated overhead camera (OpenCV), or posts its ground truth");
 }

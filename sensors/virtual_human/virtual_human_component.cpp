@@ -167,6 +167,38 @@ selfsim::mocap::BvhClip recording_skeleton(const vh::Body& body, double frame_ti
 
 class VirtualHuman final : public selfsim::Component {
  public:
+  static std::vector<ParamSpec> params() {
+    return {
+        ParamSpec::Path("scenario", "", "The scenario YAML (configs/scenarios/README.md describes the format)")
+            .required(),
+        ParamSpec::String("world", "world",
+                          "The world.virtual component the person's hand and arm are in (\"\": none)"),
+        ParamSpec::String("channel", "mocap", "Channel of the suit's MocapFrame readings"),
+        ParamSpec::String("face_channel", "face", "Channel of the face tracker's FaceFrame readings"),
+        ParamSpec::String("truth_channel", "human.truth",
+                          "Channel of the script's HumanTruth (for tests and benchmarks, never the robot's systems)"),
+        ParamSpec::String("robot_state", "robot.joint_state", "The robot's JointState channel, for imitate steps"),
+        ParamSpec::Int("rate_divisor", 1, "Publish a suit reading every Nth tick").range(1, 1000),
+        ParamSpec::Int("face_rate_divisor", 3, "Publish a face reading every Nth tick").range(1, 1000),
+        ParamSpec::Json(
+            "body", json::object(),
+            "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
+            "forearm, hand, hand_thickness, max_lean_deg"),
+        ParamSpec::Json("suit", json::object(),
+                        "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, seed"),
+        ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11),
+                        "Where the hand rests, palm down (base frame, m)"),
+        ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions")
+            .range(0, 0.5),
+        ParamSpec::Double("face_noise_px", 0.3, "The face tracker's noise per point coordinate (px)").range(0, 50),
+        ParamSpec::Json(
+            "imitation", default_imitation(),
+            "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
+        ParamSpec::Path("record_bvh", "",
+                        "Write the suit's readings to this BVH file (centimetres) when the run stops"),
+        ParamSpec::Bool("stop_at_end", false, "End the run when the scenario is over")};
+  }
+
   explicit VirtualHuman(const ComponentArgs& args)
       : name_(args.name),
         robot_ref_(args.robot),
@@ -191,7 +223,7 @@ class VirtualHuman final : public selfsim::Component {
   }
 
   void configure(selfsim::Setup& setup) override {
-    services_ = &setup.services();
+    if (!world_name_.empty()) world_required_ = setup.require<selfsim::world::VirtualWorld>(world_name_);
     mocap_out_ = setup.produce<selfsim::mocap::MocapFrame>(channel_);
     face_out_ = setup.produce<selfsim::mocap::FaceFrame>(face_channel_);
     truth_out_ = setup.produce<selfsim::world::HumanTruth>(truth_channel_);
@@ -206,19 +238,13 @@ class VirtualHuman final : public selfsim::Component {
     }
     // A world configured before this component is known now, so `selfsim validate` names
     // a scenario's unknown objects; otherwise start() does.
-    if (!world_name_.empty()) {
-      if (auto world = setup.services().find<selfsim::world::VirtualWorld>(world_name_)) check_names(*world);
-    }
+    if (auto world = world_required_.find()) check_names(*world);
   }
 
   void start() override {
     std::map<std::string, vh::ObjectTarget> objects;
-    if (!world_name_.empty()) {
-      world_ = services_->find<selfsim::world::VirtualWorld>(world_name_);
-      if (!world_) {
-        throw Error("sensor.virtual_human '" + name_ + "': no world.virtual component named '" + world_name_ +
-                    "' in this run (add one, or set 'world' to \"\" for a person with nothing to touch)");
-      }
+    if (world_required_.declared()) {
+      world_ = world_required_.get();
       for (const auto& b : world_->state().buttons) objects[b.id] = vh::ObjectTarget{b.top, b.radius};
       for (const auto& part : world_->human_parts()) {
         if (part == "hand" || part == "forearm" || part == "upper_arm") parts_.push_back(part);
@@ -330,7 +356,7 @@ class VirtualHuman final : public selfsim::Component {
   bool stop_requested_ = false;
   bool needs_robot_ = false;
   std::optional<selfsim::mocap::BvhClip> record_;
-  selfsim::Services* services_ = nullptr;
+  selfsim::Required<selfsim::world::VirtualWorld> world_required_;  // when `world` names one
   std::shared_ptr<selfsim::world::VirtualWorld> world_;
   selfsim::Publisher<selfsim::mocap::MocapFrame> mocap_out_;
   selfsim::Publisher<selfsim::mocap::FaceFrame> face_out_;
@@ -341,33 +367,7 @@ class VirtualHuman final : public selfsim::Component {
 }  // namespace
 
 SELFSIM_PLUGIN(virtual_human, "0.1.0") {
-  registrar.add<VirtualHuman>(
-      "sensor.virtual_human",
-      "A simulated person with its own body, a motion-capture suit and a face, playing a scenario in the virtual world",
-      {ParamSpec::Path("scenario", "", "The scenario YAML (configs/scenarios/README.md describes the format)")
-           .required(),
-       ParamSpec::String("world", "world", "The world.virtual component the person's hand and arm are in (\"\": none)"),
-       ParamSpec::String("channel", "mocap", "Channel of the suit's MocapFrame readings"),
-       ParamSpec::String("face_channel", "face", "Channel of the face tracker's FaceFrame readings"),
-       ParamSpec::String("truth_channel", "human.truth",
-                         "Channel of the script's HumanTruth (for tests and benchmarks, never the robot's systems)"),
-       ParamSpec::String("robot_state", "robot.joint_state", "The robot's JointState channel, for imitate steps"),
-       ParamSpec::Int("rate_divisor", 1, "Publish a suit reading every Nth tick").range(1, 1000),
-       ParamSpec::Int("face_rate_divisor", 3, "Publish a face reading every Nth tick").range(1, 1000),
-       ParamSpec::Json(
-           "body", json::object(),
-           "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
-           "forearm, hand, hand_thickness, max_lean_deg"),
-       ParamSpec::Json("suit", json::object(),
-                       "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, seed"),
-       ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11),
-                       "Where the hand rests, palm down (base frame, m)"),
-       ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions")
-           .range(0, 0.5),
-       ParamSpec::Double("face_noise_px", 0.3, "The face tracker's noise per point coordinate (px)").range(0, 50),
-       ParamSpec::Json(
-           "imitation", default_imitation(),
-           "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
-       ParamSpec::Path("record_bvh", "", "Write the suit's readings to this BVH file (centimetres) when the run stops"),
-       ParamSpec::Bool("stop_at_end", false, "End the run when the scenario is over")});
+  registrar.add<VirtualHuman>("sensor.virtual_human",
+                              "A simulated person with its own body, a motion-capture suit and a face, playing a "
+                              "scenario in the virtual world");
 }

@@ -42,7 +42,7 @@ class LibraryHarness {
     }
     for (auto& [name, value] : params) args.params.set(name, value);
     auto component = registry.create(args);
-    Setup setup(bus, services, args.name);
+    Setup setup(bus, services, args.name, args.type);
     component->configure(setup);
     components.push_back(component);
     return *component;
@@ -67,11 +67,16 @@ class LibraryHarness {
   std::vector<std::shared_ptr<Component>> components;
 };
 
-// A world.action_test_world type backed by `world`, for Runtime runs: ticks it each tick.
+// A world.action_test_world type backed by `world`, for Runtime runs: provides it as the
+// run's WorldView and MotionPort, and ticks it each tick.
 inline void register_test_world(Registry& registry, std::shared_ptr<TestWorld> world) {
   class WorldComponent final : public Component {
    public:
     explicit WorldComponent(std::shared_ptr<TestWorld> w) : world_(std::move(w)) {}
+    void configure(Setup& setup) override {
+      setup.provide<sa::WorldView>(world_);
+      setup.provide<sa::MotionPort>(world_);
+    }
     void tick(TickContext&) override { world_->tick(); }
 
    private:

@@ -46,7 +46,7 @@ class ComponentRig {
       }
     }
     component_ = registry_.create(args);
-    Setup setup(bus_, services_, name_);
+    Setup setup(bus_, services_, name_, type);
     component_->configure(setup);
   }
   ComponentRig(const ComponentRig&) = delete;

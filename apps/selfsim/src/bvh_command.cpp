@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/mocap/bvh.hpp"
 #include "selfsim/runtime/runtime.hpp"
 
@@ -51,6 +52,8 @@ static void add_export_command(CLI::App& bvh) {
   cmd->callback([options] {
     try {
       const fs::path scenario = fs::absolute(options->scenario).lexically_normal();
+      // Only what the export needs from the scenario's root: the virtual human reads
+      // the whole of it (and reports its mistakes) when the run starts.
       std::string world;
       bool imitates = false;
       try {
@@ -62,8 +65,7 @@ static void add_export_command(CLI::App& bvh) {
           for (const auto& step : root["steps"]) imitates = imitates || (step.IsMap() && step["imitate"]);
         }
       } catch (const YAML::Exception& e) {
-        throw InputError(SourceLocation{scenario.string(), e.mark.line + 1, e.mark.column + 1},
-                         "malformed YAML: " + e.msg);
+        throw InputError(YamlReader(scenario.string()).at(e.mark), "malformed YAML: " + e.msg);
       }
       if (imitates) {
         throw Error(scenario.string() +

@@ -1,7 +1,10 @@
 // `selfsim camera snapshot CONFIG OUT.png [--tick N]`: runs a configuration's first N
 // ticks, takes the latest CameraFrame a camera published and the detections the vision
-// chain (percept.vision) made in it, draws the detections on the frame and writes a PNG.
+// chain (percept.vision) made in it, draws the detections on the frame (each in the hue of
+// its blob, labelled by the detection's own colour name and class) and writes a PNG.
 // The only part of the command line that uses OpenCV (drawing and PNG encoding).
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -21,11 +24,20 @@ namespace {
 
 namespace ps = selfsim::perception_system;
 
+// The colour to outline a detection in: the hue of its blob's mean colour at full
+// saturation and brightness, so a lit and an unlit button of one colour, and a colour no
+// one wrote down here, are drawn alike and readably. A grey blob (no hue to speak of) is
+// outlined in mid grey.
 cv::Scalar draw_colour(const ps::ImageDetection& d) {
-  if (d.colour == "red") return {0, 0, 255};
-  if (d.colour == "green") return {0, 200, 0};
-  if (d.colour == "blue") return {255, 80, 0};
-  return {255, 255, 255};
+  constexpr double kGreyBelowSaturation = 0.15;
+  if (!(d.mean_colour.s >= kGreyBelowSaturation)) return {128, 128, 128};
+  const double hue = std::fmod(std::fmod(d.mean_colour.h, 360.0) + 360.0, 360.0);
+  // OpenCV's 8-bit HSV: hue in 2-degree steps [0, 180).
+  const cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(std::min(179.0, std::round(hue / 2.0)), 255, 255));
+  cv::Mat bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])};
 }
 
 void draw(cv::Mat& image, const ps::ImageDetections& detections) {
@@ -35,7 +47,8 @@ void draw(cv::Mat& image, const ps::ImageDetections& detections) {
     cv::rectangle(image, cv::Rect(d.x - 2, d.y - 2, d.w + 4, d.h + 4), colour, 1);
     const cv::Point centre(static_cast<int>(d.u), static_cast<int>(d.v));
     cv::drawMarker(image, centre, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 8, 1);
-    std::string label = d.object_class == "hand" ? "hand" : d.colour + (d.lit ? " lit" : " unlit");
+    // Everything in the label comes from the detection: its colour's name, its class, lit.
+    const std::string label = d.colour + " " + d.object_class + (d.lit ? " lit" : "");
     cv::putText(image, label, cv::Point(d.x, std::max(12, d.y - 6)), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   }

@@ -1,8 +1,11 @@
 // `selfsim plugins`: loads every plugin in the search path (and --load files) into a
 // scratch registry and lists what each provides: component types with their parameters
-// and percept kinds; --describe prints one type or percept kind, --json the same as JSON.
+// and percept kinds; --describe prints one type or percept kind, --json the same as JSON,
+// --markdown a type's parameter table as the plugin READMEs carry it.
 #include <iostream>
 #include <memory>
+#include <string>
+#include <variant>
 
 #include "commands.hpp"
 #include "selfsim/perception_system/percept_factory.hpp"
@@ -59,6 +62,56 @@ void print_params(const RegisteredType& t) {
   }
 }
 
+// Text for one cell of a Markdown table: no line breaks, and a '|' that does not end it.
+std::string markdown_cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string markdown_default(const RegisteredType& t, const ParamSpec& p) {
+  if (p.is_required()) return "required";
+  const ParamValue& value = *p.default_value;
+  if (const auto* s = std::get_if<std::string>(&value)) return s->empty() ? "`\"\"`" : "`" + markdown_cell(*s) + "`";
+  const nlohmann::json j = to_json(value);
+  std::string text = j.dump();
+  // A long list or mapping (sensor.virtual_human's imitation) would swamp the table.
+  constexpr std::size_t kLongest = 60;
+  if (text.size() > kLongest && (j.is_array() || j.is_object())) {
+    const std::string n = std::to_string(j.size());
+    return (j.is_array() ? "a list of " + n + " entries" : "a mapping of " + n + " keys") +
+           " (`selfsim plugins --describe " + t.info.name + " --json`)";
+  }
+  return "`" + markdown_cell(text) + "`";
+}
+
+std::string markdown_range(const ParamSpec& p) {
+  if (p.choices.empty()) return markdown_cell(p.range_text());
+  std::string out = "one of ";
+  for (std::size_t i = 0; i < p.choices.size(); ++i) out += (i ? ", `" : "`") + markdown_cell(p.choices[i]) + "`";
+  return out;
+}
+
+// The type's parameters as a Markdown table, as the plugin READMEs carry it between
+// `<!-- params: TYPE -->` and `<!-- /params -->` (scripts/update-plugin-docs).
+std::string params_markdown(const RegisteredType& t) {
+  if (t.info.params.empty()) return "`" + t.info.name + "` has no parameters.\n";
+  std::string out = "| parameter | type | default | range | what it is |\n|---|---|---|---|---|\n";
+  for (const auto& p : t.info.params) {
+    out += "| `" + markdown_cell(p.name) + "` | " + to_string(p.type) + " | " + markdown_default(t, p) + " | " +
+           markdown_range(p) + " | " + markdown_cell(p.doc) + " |\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 void add_plugins_command(CLI::App& app) {
@@ -67,16 +120,25 @@ void add_plugins_command(CLI::App& app) {
   struct Options {
     std::string describe;
     bool json = false;
+    bool markdown = false;
     std::vector<std::string> plugin_paths;
     std::vector<std::string> files;
   };
   auto options = std::make_shared<Options>();
   cmd->add_option("--describe", options->describe,
                   "Print one type's parameters (name, type, default, range, doc), or a percept kind's summary");
-  cmd->add_flag("--json", options->json, "Print JSON instead of text");
+  auto* json_flag = cmd->add_flag("--json", options->json, "Print JSON instead of text");
+  cmd->add_flag("--markdown", options->markdown,
+                "With --describe TYPE: print the type's parameters as a Markdown table (the plugin READMEs' "
+                "tables, see scripts/update-plugin-docs)")
+      ->excludes(json_flag);
   cmd->add_option("--plugin-path", options->plugin_paths, "Also search DIR for plugins (repeatable)");
   cmd->add_option("--load", options->files, "Also load this plugin file (repeatable)");
   cmd->callback([options] {
+    if (options->markdown && options->describe.empty()) {
+      std::cerr << "--markdown prints one type's parameter table: give --describe TYPE\n";
+      throw Exit{1};
+    }
     Registry registry;
     PluginLoader loader(registry);
     std::vector<std::string> search = options->plugin_paths;
@@ -96,6 +158,14 @@ void add_plugins_command(CLI::App& app) {
     if (!options->describe.empty()) {
       auto type = registry.find(options->describe);
       const std::string role = "percept.";
+      if (options->markdown && !type) {
+        std::cerr << "no plugin provides component type '" << options->describe << "'";
+        if (auto near = nearest_name(options->describe, registry.type_names())) {
+          std::cerr << " (did you mean '" << *near << "'?)";
+        }
+        std::cerr << "; --markdown prints a component type's parameter table\n";
+        throw Exit{1};
+      }
       if (auto kind = registry.find_extension(options->describe); !type && kind) {
         if (options->json) {
           std::cout << percept_kind_json(*kind).dump(2) << "\n";
@@ -133,7 +203,9 @@ void add_plugins_command(CLI::App& app) {
         std::cerr << sentence << "\n";
         throw Exit{1};
       }
-      if (options->json) {
+      if (options->markdown) {
+        std::cout << params_markdown(*type);
+      } else if (options->json) {
         std::cout << type_json(*type).dump(2) << "\n";
       } else {
         std::cout << type->info.name << " — " << type->info.summary << "\n  stage "

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/util/nearest.hpp"
 
 namespace selfsim {
@@ -23,13 +24,6 @@ ValidationError::ValidationError(std::vector<std::string> problems)
       problems_(std::move(problems)) {}
 
 namespace {
-
-SourceLocation at(const std::string& file, const YAML::Mark& mark) {
-  if (mark.line < 0) return SourceLocation{file, 0, 0};
-  return SourceLocation{file, mark.line + 1, mark.column + 1};
-}
-
-SourceLocation at(const std::string& file, const YAML::Node& node) { return at(file, node.Mark()); }
 
 std::string resolve_path(const std::string& dir, const std::string& p) {
   if (p.empty()) return p;
@@ -83,27 +77,13 @@ nlohmann::json to_json(const YAML::Node& node) {
   return nullptr;
 }
 
-// Walks one YAML mapping, refusing keys it does not know (naming the nearest one).
+// Walks one YAML mapping of the config, refusing keys it does not know (naming the
+// nearest one); its problems go to the config's YamlReader.
 class MapReader {
  public:
-  MapReader(const std::string& file, const YAML::Node& node, std::string what, std::vector<std::string> known,
-            std::vector<std::string>& problems)
-      : file_(file), node_(node), what_(std::move(what)), problems_(problems) {
-    if (!node.IsMap()) {
-      problems_.push_back(at(file, node).str() + ": " + what_ + " must be a mapping (key: value)");
-      ok_ = false;
-      return;
-    }
-    for (const auto& kv : node) {
-      const std::string key = kv.first.Scalar();
-      bool is_known = false;
-      for (const auto& k : known) is_known = is_known || k == key;
-      if (!is_known) {
-        std::string sentence = at(file, kv.first).str() + ": unknown key '" + key + "' in " + what_;
-        if (auto near = nearest_name(key, known)) sentence += " (did you mean '" + *near + "'?)";
-        problems_.push_back(sentence);
-      }
-    }
+  MapReader(YamlReader& reader, const YAML::Node& node, std::string what, const std::vector<std::string>& known)
+      : reader_(reader), node_(node), what_(std::move(what)) {
+    ok_ = reader_.check_map(node, what_, known);
   }
   [[nodiscard]] bool ok() const { return ok_; }
   [[nodiscard]] YAML::Node get(const std::string& key) const { return ok_ ? node_[key] : YAML::Node(); }
@@ -117,54 +97,52 @@ class MapReader {
       out = value.as<T>();
       return true;
     } catch (const YAML::Exception&) {
-      problems_.push_back(at(file_, value).str() + ": '" + key + "' in " + what_ + " must be " + type_words);
+      reader_.problem(value, "'" + key + "' in " + what_ + " must be " + type_words);
       return false;
     }
   }
 
  private:
-  const std::string& file_;
+  YamlReader& reader_;
   YAML::Node node_;
   std::string what_;
-  std::vector<std::string>& problems_;
   bool ok_ = true;
 };
 
-std::vector<std::string> read_string_list(const std::string& file, const YAML::Node& node, const std::string& what,
-                                          std::vector<std::string>& problems,
+std::vector<std::string> read_string_list(YamlReader& r, const YAML::Node& node, const std::string& what,
                                           std::vector<SourceLocation>* locations = nullptr) {
   std::vector<std::string> out;
   if (!node || node.IsNull()) return out;
   if (node.IsScalar()) {
     out.push_back(node.Scalar());
-    if (locations) locations->push_back(at(file, node));
+    if (locations) locations->push_back(r.at(node));
     return out;
   }
   if (!node.IsSequence()) {
-    problems.push_back(at(file, node).str() + ": " + what + " must be a list of strings");
+    r.problem(node, what + " must be a list of strings");
     return out;
   }
   for (const auto& item : node) {
     if (!item.IsScalar()) {
-      problems.push_back(at(file, item).str() + ": each entry of " + what + " must be a string");
+      r.problem(item, "each entry of " + what + " must be a string");
       continue;
     }
     out.push_back(item.Scalar());
-    if (locations) locations->push_back(at(file, item));
+    if (locations) locations->push_back(r.at(item));
   }
   return out;
 }
 
-ComponentConfig read_component(const std::string& file, const YAML::Node& node, std::vector<std::string>& problems) {
+ComponentConfig read_component(YamlReader& r, const YAML::Node& node) {
   ComponentConfig c;
-  c.where = at(file, node);
-  MapReader reader(file, node, "a component", {"name", "type", "stage", "params", "await_plugin"}, problems);
+  c.where = r.at(node);
+  MapReader reader(r, node, "a component", {"name", "type", "stage", "params", "await_plugin"});
   if (!reader.ok()) return c;
   reader.read("name", c.name, "a string");
   if (!reader.read("type", c.type, "a string")) {
-    if (!reader.get("type")) problems.push_back(c.where.str() + ": a component needs a 'type' (e.g. sensor.bvh_file)");
+    if (!reader.get("type")) r.problem(c.where, "a component needs a 'type' (e.g. sensor.bvh_file)");
   }
-  if (auto type = reader.get("type")) c.type_at = at(file, type);
+  if (auto type = reader.get("type")) c.type_at = r.at(type);
   if (c.name.empty()) c.name = c.type;
   std::string stage;
   if (reader.read("stage", stage, "a string")) {
@@ -173,21 +151,21 @@ ComponentConfig read_component(const std::string& file, const YAML::Node& node, 
     } else {
       std::vector<std::string> names;
       for (Stage st : kAllStages) names.emplace_back(to_string(st));
-      std::string sentence = at(file, reader.get("stage")).str() + ": unknown stage '" + stage + "'";
+      std::string sentence = "unknown stage '" + stage + "'";
       if (auto near = nearest_name(stage, names)) sentence += " (did you mean '" + *near + "'?)";
-      problems.push_back(sentence);
+      r.problem(reader.get("stage"), sentence);
     }
   }
   reader.read("await_plugin", c.await_plugin, "true or false");
   if (YAML::Node params = reader.get("params"); params && !params.IsNull()) {
     if (!params.IsMap()) {
-      problems.push_back(at(file, params).str() + ": 'params' of component '" + c.name + "' must be a mapping");
+      r.problem(params, "'params' of component '" + c.name + "' must be a mapping");
     } else {
       for (const auto& kv : params) {
         RawParam p;
         p.key = kv.first.Scalar();
-        p.key_at = at(file, kv.first);
-        p.value_at = at(file, kv.second);
+        p.key_at = r.at(kv.first);
+        p.value_at = r.at(kv.second);
         p.is_scalar = kv.second.IsScalar();
         if (p.is_scalar) {
           p.scalar_text = kv.second.Scalar();
@@ -201,11 +179,11 @@ ComponentConfig read_component(const std::string& file, const YAML::Node& node, 
   return c;
 }
 
-YAML::Node parse_yaml(const std::string& text, const std::string& path) {
+YAML::Node parse_yaml(const YamlReader& r, const std::string& text) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(at(path, e.mark), "is not valid YAML: " + e.msg);
+    throw InputError(r.at(e.mark), "is not valid YAML: " + e.msg);
   }
 }
 
@@ -215,25 +193,24 @@ Config parse_config(const std::string& text, const std::string& path) {
   Config config;
   config.path = path;
   config.dir = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
-  YAML::Node root = parse_yaml(text, path);
+  YamlReader r(path);
+  YAML::Node root = parse_yaml(r, text);
   if (!root.IsMap()) {
     throw InputError(SourceLocation{path, 0, 0},
                      "is not a selfsim config: expected a YAML mapping with 'components', 'scheduler' and 'plugins'");
   }
-  std::vector<std::string> problems;
-  MapReader top(path, root, "the config", {"description", "seed", "plugins", "scheduler", "robot", "components"},
-                problems);
+  MapReader top(r, root, "the config", {"description", "seed", "plugins", "scheduler", "robot", "components"});
   top.read("description", config.description, "a string");
   top.read("seed", config.seed, "a non-negative integer");
 
   if (YAML::Node plugins = top.get("plugins")) {
-    MapReader reader(path, plugins, "'plugins'", {"search_paths", "load", "watch", "watch_interval_s"}, problems);
+    MapReader reader(r, plugins, "'plugins'", {"search_paths", "load", "watch", "watch_interval_s"});
     if (reader.ok()) {
-      for (const auto& dir : read_string_list(path, reader.get("search_paths"), "'plugins.search_paths'", problems)) {
+      for (const auto& dir : read_string_list(r, reader.get("search_paths"), "'plugins.search_paths'")) {
         config.plugins.search_paths.push_back(resolve_path(config.dir, dir));
       }
       std::vector<SourceLocation> where;
-      auto names = read_string_list(path, reader.get("load"), "'plugins.load'", problems, &where);
+      auto names = read_string_list(r, reader.get("load"), "'plugins.load'", &where);
       for (std::size_t i = 0; i < names.size(); ++i) {
         std::string name = names[i];
         if (name.find('/') != std::string::npos) name = resolve_path(config.dir, name);
@@ -243,18 +220,17 @@ Config parse_config(const std::string& text, const std::string& path) {
       if (reader.read("watch", watch, "a folder")) config.plugins.watch = resolve_path(config.dir, watch);
       if (reader.read("watch_interval_s", config.plugins.watch_interval_s, "a number of seconds") &&
           !(config.plugins.watch_interval_s > 0.0)) {
-        problems.push_back(at(path, reader.get("watch_interval_s")).str() + ": 'watch_interval_s' must be > 0");
+        r.problem(reader.get("watch_interval_s"), "'watch_interval_s' must be > 0");
       }
     }
   }
 
   if (YAML::Node scheduler = top.get("scheduler")) {
-    MapReader reader(path, scheduler, "'scheduler'", {"rate_hz", "clock", "duration_s"}, problems);
+    MapReader reader(r, scheduler, "'scheduler'", {"rate_hz", "clock", "duration_s"});
     if (reader.ok()) {
       if (reader.read("rate_hz", config.scheduler.rate_hz, "a number (ticks per second)") &&
           !(config.scheduler.rate_hz > 0.0 && config.scheduler.rate_hz <= 10000.0)) {
-        problems.push_back(at(path, reader.get("rate_hz")).str() + ": 'rate_hz' must be in (0, 10000], not " +
-                           reader.get("rate_hz").Scalar());
+        r.problem(reader.get("rate_hz"), "'rate_hz' must be in (0, 10000], not " + reader.get("rate_hz").Scalar());
       }
       std::string clock;
       if (reader.read("clock", clock, "'sim' or 'real'")) {
@@ -263,26 +239,24 @@ Config parse_config(const std::string& text, const std::string& path) {
         } else if (clock == "real") {
           config.scheduler.clock = ClockKind::Real;
         } else {
-          problems.push_back(at(path, reader.get("clock")).str() + ": 'clock' must be 'sim' or 'real', not '" + clock +
-                             "'");
+          r.problem(reader.get("clock"), "'clock' must be 'sim' or 'real', not '" + clock + "'");
         }
       }
       if (reader.read("duration_s", config.scheduler.duration_s, "a number of seconds") &&
           !(config.scheduler.duration_s >= 0.0 && std::isfinite(config.scheduler.duration_s))) {
-        problems.push_back(at(path, reader.get("duration_s")).str() +
-                           ": 'duration_s' must be >= 0 (0 runs until stopped)");
+        r.problem(reader.get("duration_s"), "'duration_s' must be >= 0 (0 runs until stopped)");
       }
     }
   }
 
   if (YAML::Node robot = top.get("robot")) {
-    MapReader reader(path, robot, "'robot'", {"model", "package_paths"}, problems);
+    MapReader reader(r, robot, "'robot'", {"model", "package_paths"});
     if (reader.ok()) {
       std::string model;
       if (reader.read("model", model, "a path to a URDF")) config.robot.model_path = resolve_path(config.dir, model);
       if (YAML::Node packages = reader.get("package_paths"); packages && !packages.IsNull()) {
         if (!packages.IsMap()) {
-          problems.push_back(at(path, packages).str() + ": 'robot.package_paths' must map package names to folders");
+          r.problem(packages, "'robot.package_paths' must map package names to folders");
         } else {
           for (const auto& kv : packages) {
             config.robot.package_paths[kv.first.Scalar()] = resolve_path(config.dir, kv.second.Scalar());
@@ -294,20 +268,19 @@ Config parse_config(const std::string& text, const std::string& path) {
 
   if (YAML::Node components = top.get("components"); components && !components.IsNull()) {
     if (!components.IsSequence()) {
-      problems.push_back(at(path, components).str() + ": 'components' must be a list");
+      r.problem(components, "'components' must be a list");
     } else {
       std::set<std::string> names;
       for (const auto& node : components) {
-        ComponentConfig c = read_component(path, node, problems);
+        ComponentConfig c = read_component(r, node);
         if (!c.name.empty() && !names.insert(c.name).second) {
-          problems.push_back(c.where.str() + ": a second component is named '" + c.name +
-                             "'; give each a distinct 'name'");
+          r.problem(c.where, "a second component is named '" + c.name + "'; give each a distinct 'name'");
         }
         config.components.push_back(std::move(c));
       }
     }
   }
-  if (!problems.empty()) throw ValidationError(std::move(problems));
+  if (!r.problems().empty()) throw ValidationError(r.problems());
   return config;
 }
 
@@ -326,10 +299,10 @@ Config load_config(const std::string& path) {
 }
 
 ComponentConfig parse_component(const std::string& text, const std::string& origin) {
-  YAML::Node node = parse_yaml(text, origin);
-  std::vector<std::string> problems;
-  ComponentConfig c = read_component(origin, node, problems);
-  if (!problems.empty()) throw ValidationError(std::move(problems));
+  YamlReader r(origin);
+  YAML::Node node = parse_yaml(r, text);
+  ComponentConfig c = read_component(r, node);
+  if (!r.problems().empty()) throw ValidationError(r.problems());
   return c;
 }
 

@@ -51,7 +51,8 @@ void Runtime::emit_plugin_loaded(const PluginInfo& info) {
                          {"types", info.types}});
 }
 
-std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& component, std::vector<std::string>& problems) {
+std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& component, std::vector<std::string>& problems,
+                                                 bool joins_running) {
   auto type = registry_.find(component.type);
   if (!type) {
     std::string sentence =
@@ -81,11 +82,22 @@ std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& componen
   scheduled.stage = component.stage ? *component.stage : type->info.effective_stage();
   try {
     scheduled.component = registry_.create(args);
-    Setup setup(bus_, services_, component.name);
+    Setup setup(bus_, services_, component.name, component.type);
     scheduled.component->configure(setup);
   } catch (const std::exception& e) {
     problems.push_back(component.where.str() + ": " + e.what());
+    if (joins_running) services_.forget(component.name);
     return std::nullopt;
+  }
+  // A component joining a running system finds every service it will get already there;
+  // one that requires a missing service is rejected now, not left waiting for it.
+  if (joins_running) {
+    const auto unmet = services_.requirement_errors(component.name);
+    if (!unmet.empty()) {
+      for (const auto& sentence : unmet) problems.push_back(component.where.str() + ": " + sentence);
+      services_.forget(component.name);
+      return std::nullopt;
+    }
   }
   return scheduled;
 }
@@ -107,12 +119,17 @@ void Runtime::prepare() {
       awaiting_.push_back(component);
       continue;
     }
-    if (auto built = build(component, problems)) scheduler_->add(std::move(*built));
+    if (auto built = build(component, problems, false)) scheduler_->add(std::move(*built));
   }
-  // Wiring is checked once every component is built: a component that failed to build
-  // would otherwise show up again as a missing producer.
+  // Wiring and services are checked once every component is built: a component that
+  // failed to build would otherwise show up again as a missing producer or provider.
   if (problems.empty()) {
     for (const auto& sentence : bus_.wiring_errors()) problems.push_back(config_.path + ": " + sentence);
+    for (const auto& component : config_.components) {
+      for (const auto& sentence : services_.requirement_errors(component.name)) {
+        problems.push_back(component.where.str() + ": " + sentence);
+      }
+    }
   }
   if (!problems.empty()) throw ValidationError(std::move(problems));
   prepared_ = true;
@@ -147,7 +164,7 @@ PluginInfo Runtime::hot_load(const std::string& path) {
       continue;
     }
     std::vector<std::string> problems;
-    if (auto built = build(component, problems)) {
+    if (auto built = build(component, problems, true)) {
       scheduler_->hand_over(std::move(*built));
     } else {
       for (const auto& p : problems) {
@@ -166,8 +183,11 @@ void Runtime::hot_add(const ComponentConfig& component) {
     if (c.name == component.name) throw Error("a component named '" + component.name + "' already exists");
   }
   std::vector<std::string> problems;
-  auto built = build(component, problems);
-  if (!built) throw ValidationError(std::move(problems));
+  auto built = build(component, problems, true);
+  if (!built) {
+    for (const auto& p : problems) emit("component_rejected", {{"component", component.name}, {"error", p}});
+    throw ValidationError(std::move(problems));
+  }
   for (const auto& sentence : bus_.wiring_errors()) log().warn("after adding '{}': {}", component.name, sentence);
   config_.components.push_back(component);
   scheduler_->hand_over(std::move(*built));

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/robot/robot_model.hpp"
 
@@ -175,29 +176,41 @@ void save_allowed_collisions(const AllowedCollisions& allowed, const robot::Robo
 }
 
 AllowedFile load_allowed_collisions(const std::filesystem::path& file) {
+  YamlReader r(file.string());
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::BadFile&) {
     throw InputError({file.string()}, "cannot read the allowed-collision file");
   } catch (const YAML::Exception& e) {
-    throw InputError({file.string(), e.mark.line + 1, e.mark.column + 1}, e.msg);
+    throw InputError(r.at(e.mark), e.msg);
   }
-  auto where = [&](const YAML::Node& n) {
-    return SourceLocation{file.string(), n.Mark().line + 1, n.Mark().column + 1};
-  };
-  if (!root.IsMap()) throw InputError(where(root), "an allowed-collision file is a map with 'pairs'");
+  if (!root.IsMap()) r.stop(root, "an allowed-collision file is a map with 'pairs'");
+  r.check_map(root, "the allowed-collision file", {"robot", "model_hash", "samples", "seed", "margin", "pairs"});
   AllowedFile out;
-  if (root["robot"]) out.robot = root["robot"].as<std::string>("");
-  if (root["model_hash"]) out.model_hash = root["model_hash"].as<std::string>("");
+  const std::string what = "the allowed-collision file";
+  if (auto robot = YamlReader::field(root, "robot"); robot.IsDefined()) r.string(robot, "robot", what, out.robot);
+  if (auto hash = YamlReader::field(root, "model_hash"); hash.IsDefined()) {
+    r.string(hash, "model_hash", what, out.model_hash);
+  }
   const YAML::Node pairs = root["pairs"];
-  if (!pairs || !pairs.IsSequence()) throw InputError(where(root), "'pairs' must be a list of [link, link, reason]");
+  if (!pairs || !pairs.IsSequence()) r.stop(pairs ? pairs : root, "'pairs' must be a list of [link, link, reason]");
   for (const auto& p : pairs) {
     if (!p.IsSequence() || p.size() < 2 || p.size() > 3) {
-      throw InputError(where(p), "each pair is [link, link] or [link, link, reason]");
+      r.problem(p, "each pair is [link, link] or [link, link, reason]");
+      continue;
     }
-    out.allowed.add(p[0].as<std::string>(), p[1].as<std::string>(), p.size() == 3 ? p[2].as<std::string>() : "config");
+    std::vector<std::string> names;
+    for (const auto& item : p) {
+      if (item.IsScalar()) {
+        names.push_back(item.Scalar());
+      } else {
+        r.problem(item, "each entry of a pair must be a name (link, link, reason)" + YamlReader::found(item));
+      }
+    }
+    if (names.size() == p.size()) out.allowed.add(names[0], names[1], names.size() == 3 ? names[2] : "config");
   }
+  r.throw_if_problems();
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/motor_system/error.hpp"
 #include "selfsim/util/nearest.hpp"
 
@@ -143,123 +144,156 @@ void PoseGraph::build_views() {
 }
 
 // ---------------------------------------------------------------------------------------
-// The reader.
+// The reader. It collects every problem of a file with its file:line:column (YamlReader)
+// and throws them at once as one InputError; a mistake that leaves nothing to check (the
+// file is not a mapping, it has no poses, the rest pose is unknown) stops it there.
 
 class PoseGraphReader {
  public:
-  PoseGraphReader(std::string source, const robot::RobotModel& model) : source_(std::move(source)), model_(model) {}
+  PoseGraphReader(std::string source, const robot::RobotModel& model) : r_(std::move(source)), model_(model) {}
 
   PoseGraph read(const YAML::Node& root) {
     PoseGraph g;
     g.dof_ = model_.dof();
-    if (!root.IsMap()) fail(root, "a pose graph file must be a mapping with poses and movements");
+    if (!root.IsMap()) r_.stop(root, "a pose graph file must be a mapping with poses and movements");
     check_keys(root, {"robot", "rest", "poses", "blended", "babbling", "movements"}, "the pose graph");
     const YAML::Node poses = root["poses"];
-    if (!poses || !poses.IsMap() || poses.size() == 0)
-      fail(root, "the pose graph needs a 'poses' mapping with at least one pose");
+    if (!poses || !poses.IsMap() || poses.size() == 0) {
+      r_.stop(root, "the pose graph needs a 'poses' mapping with at least one pose");
+    }
     // Fixed poses may build on one another ('base'), so read them in dependency order.
     for (const auto& kv : poses) declare(kv.first, g);
     // Joints a pose does not name keep the rest pose's values, so the rest pose comes first.
-    rest_name_ = root["rest"] ? scalar(root["rest"], "rest") : std::string("rest");
-    (void)pose_ref(root["rest"] ? root["rest"] : poses, rest_name_, g);
+    rest_name_ = "rest";
+    if (root["rest"]) {
+      const auto name = scalar(root["rest"], "rest");
+      if (!name) r_.throw_if_problems();
+      rest_name_ = *name;
+    }
+    if (!pose_ref(root["rest"] ? root["rest"] : poses, rest_name_, g)) r_.throw_if_problems();
     resolve(rest_name_, poses, g);
-    for (const auto& kv : poses) resolve(kv.first.as<std::string>(), poses, g);
+    for (const auto& kv : poses) {
+      if (g.find_pose(kv.first.Scalar())) resolve(kv.first.Scalar(), poses, g);
+    }
     if (const YAML::Node blended = root["blended"]) {
-      if (!blended.IsMap()) fail(blended, "'blended' must be a mapping from names to blended poses");
-      for (const auto& kv : blended) {
-        declare(kv.first, g);
-        read_blend(kv.first.as<std::string>(), kv.second, g);
+      if (!blended.IsMap()) {
+        r_.problem(blended, "'blended' must be a mapping from names to blended poses");
+      } else {
+        for (const auto& kv : blended) {
+          if (declare(kv.first, g)) read_blend(kv.first.Scalar(), kv.second, g);
+        }
       }
     }
     g.rest_ = *g.find_pose(rest_name_);
     if (const YAML::Node babbling = root["babbling"]) read_babbling(babbling, g);
     const YAML::Node movements = root["movements"];
     if (!movements || !movements.IsMap() || movements.size() == 0) {
-      fail(root, "the pose graph needs a 'movements' mapping with at least one movement");
+      r_.problem(root, "the pose graph needs a 'movements' mapping with at least one movement");
+    } else {
+      for (const auto& kv : movements) read_movement(kv.first, kv.second, g);
     }
-    for (const auto& kv : movements) read_movement(kv.first, kv.second, g);
+    r_.throw_if_problems();
     g.build_views();
     return g;
   }
 
  private:
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
-    const YAML::Mark mark = node ? node.Mark() : YAML::Mark::null_mark();
-    throw InputError(SourceLocation{source_, mark.is_null() ? 0 : mark.line + 1, mark.is_null() ? 0 : mark.column + 1},
-                     message);
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& known, const std::string& what) {
+    (void)r_.check_map(map, what, known);
   }
 
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& known, const std::string& what) const {
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string message = "unknown key '" + key + "' in " + what;
-      if (auto near = nearest_name(key, known)) message += " (did you mean '" + *near + "'?)";
-      fail(kv.first, message);
+  std::optional<std::string> scalar(const YAML::Node& node, const std::string& what) {
+    if (!node.IsScalar()) {
+      r_.problem(node, "'" + what + "' must be a name");
+      return std::nullopt;
     }
-  }
-
-  std::string scalar(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar()) fail(node, "'" + what + "' must be a name");
     return node.Scalar();
   }
 
-  double number(const YAML::Node& node, const std::string& what) const {
+  std::optional<double> number(const YAML::Node& node, const std::string& what) {
     double v = 0.0;
     if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-      fail(node, what + " must be a finite number");
+      r_.problem(node, what + " must be a finite number");
+      return std::nullopt;
     }
     return v;
   }
 
-  void declare(const YAML::Node& key, PoseGraph& g) {
-    const std::string name = key.as<std::string>();
-    if (name.empty()) fail(key, "a pose needs a name");
-    if (g.find_pose(name)) fail(key, "pose '" + name + "' is defined twice");
+  // Whether the name is new (a pose named twice is reported and read once).
+  bool declare(const YAML::Node& key, PoseGraph& g) {
+    const std::string name = key.Scalar();
+    if (name.empty()) {
+      r_.problem(key, "a pose needs a name");
+      return false;
+    }
+    if (g.find_pose(name)) {
+      r_.problem(key, "pose '" + name + "' is defined twice");
+      return false;
+    }
     Pose p;
     p.name = name;
     g.poses_.push_back(std::move(p));
     marks_[name] = key;
+    return true;
   }
 
-  std::size_t pose_ref(const YAML::Node& at, const std::string& name, const PoseGraph& g) const {
+  std::optional<std::size_t> pose_ref(const YAML::Node& at, const std::string& name, const PoseGraph& g) {
     if (auto i = g.find_pose(name)) return *i;
     std::string message = "unknown pose '" + name + "'";
     if (auto near = nearest_name(name, g.pose_names())) message += " (did you mean '" + *near + "'?)";
-    fail(at, message);
+    r_.problem(at, message);
+    return std::nullopt;
   }
 
-  // Joint values over a base configuration; checks names and limits.
-  Eigen::VectorXd joints(const YAML::Node& map, Eigen::VectorXd base, const std::string& owner) const {
-    if (!map.IsMap()) fail(map, owner + ": joint values must be a mapping from joint names to positions");
+  // A pose reference written as a name.
+  std::optional<std::size_t> named_pose(const YAML::Node& node, const std::string& what, const PoseGraph& g) {
+    const auto name = scalar(node, what);
+    return name ? pose_ref(node, *name, g) : std::nullopt;
+  }
+
+  // Joint values over a base configuration; checks names and limits. A joint in error
+  // keeps its base value.
+  Eigen::VectorXd joints(const YAML::Node& map, Eigen::VectorXd base, const std::string& owner) {
+    if (!map.IsMap()) {
+      r_.problem(map, owner + ": joint values must be a mapping from joint names to positions");
+      return base;
+    }
     for (const auto& kv : map) {
-      const std::string joint = kv.first.as<std::string>();
+      const std::string joint = kv.first.Scalar();
       const auto dof = model_.find_dof(joint);
       if (!dof) {
         // A fixed or mimic joint is a joint of the robot, however close its name is to another's.
-        if (model_.find_joint(joint))
-          fail(kv.first, owner + ": joint '" + joint + "' does not move on its own (fixed or mimic)");
+        if (model_.find_joint(joint)) {
+          r_.problem(kv.first, owner + ": joint '" + joint + "' does not move on its own (fixed or mimic)");
+          continue;
+        }
         std::string message = owner + ": unknown joint '" + joint + "' (robot " + model_.name() + ")";
         if (auto near = nearest_name(joint, model_.dof_names())) message += " (did you mean '" + *near + "'?)";
-        fail(kv.first, message);
+        r_.problem(kv.first, message);
+        continue;
       }
-      const double v = number(kv.second, owner + ": " + joint);
+      const auto v = number(kv.second, owner + ": " + joint);
+      if (!v) continue;
       const auto k = static_cast<Eigen::Index>(*dof);
-      if (v < model_.lower_limits()[k] || v > model_.upper_limits()[k]) {
+      if (*v < model_.lower_limits()[k] || *v > model_.upper_limits()[k]) {
         std::ostringstream m;
-        m << owner << ": " << joint << " = " << v << " is outside its limits [" << model_.lower_limits()[k] << ", "
+        m << owner << ": " << joint << " = " << *v << " is outside its limits [" << model_.lower_limits()[k] << ", "
           << model_.upper_limits()[k] << "]";
-        fail(kv.second, m.str());
+        r_.problem(kv.second, m.str());
+        continue;
       }
-      base[k] = v;
+      base[k] = *v;
     }
     return base;
   }
 
   void resolve(const std::string& name, const YAML::Node& poses, PoseGraph& g) {
-    Pose& p = g.poses_[*g.find_pose(name)];
-    if (static_cast<std::size_t>(p.configuration.size()) == g.dof_) return;
-    if (resolving_.count(name)) fail(marks_[name], "pose '" + name + "' is its own base (a cycle of 'base')");
+    const std::size_t index = *g.find_pose(name);
+    if (static_cast<std::size_t>(g.poses_[index].configuration.size()) == g.dof_) return;
+    if (resolving_.count(name)) {
+      r_.problem(marks_[name], "pose '" + name + "' is its own base (a cycle of 'base')");
+      return;
+    }
     resolving_.insert(name);
     const YAML::Node node = poses[name];
     Eigen::VectorXd base = name == rest_name_ ? model_.neutral_configuration() : rest_configuration(g);
@@ -268,159 +302,226 @@ class PoseGraphReader {
     if (node.IsMap() && (node["joints"] || node["base"])) {
       check_keys(node, {"base", "joints"}, "pose '" + name + "'");
       if (node["base"]) {
-        // Every other pose starts from the rest pose, so the rest pose cannot start from one.
-        if (name == rest_name_)
-          fail(node["base"], "the rest pose '" + name + "' cannot have a base: the other poses start from it");
-        const std::string base_name = scalar(node["base"], "base");
-        const std::size_t b = pose_ref(node["base"], base_name, g);
-        resolve(base_name, poses, g);
-        base = g.poses_[b].configuration;
+        if (name == rest_name_) {
+          // Every other pose starts from the rest pose, so the rest pose cannot start from one.
+          r_.problem(node["base"], "the rest pose '" + name + "' cannot have a base: the other poses start from it");
+        } else if (const auto b = named_pose(node["base"], "base", g)) {
+          resolve(g.poses_[*b].name, poses, g);
+          // A base in a cycle has no configuration yet (the cycle is reported): start from the rest pose.
+          if (static_cast<std::size_t>(g.poses_[*b].configuration.size()) == g.dof_) base = g.poses_[*b].configuration;
+        }
       }
       values = node["joints"] ? node["joints"] : YAML::Node(YAML::NodeType::Map);
     }
-    g.poses_[*g.find_pose(name)].configuration = joints(values, base, "pose '" + name + "'");
+    g.poses_[index].configuration = joints(values, base, "pose '" + name + "'");
     resolving_.erase(name);
   }
 
+  // Builds the blend only when the whole of it reads without a problem, so that one
+  // mistake is not reported again as a blend that cannot blend.
   void read_blend(const std::string& name, const YAML::Node& node, PoseGraph& g) {
     const std::string owner = "blended pose '" + name + "'";
-    if (!node.IsMap()) fail(node, owner + " must be a mapping with parameters and examples");
+    if (!node.IsMap()) {
+      r_.problem(node, owner + " must be a mapping with parameters and examples");
+      return;
+    }
+    const std::size_t problems_before = r_.problems().size();
     check_keys(node, {"parameters", "examples", "base"}, owner);
     const YAML::Node params = node["parameters"];
     if (!params || !params.IsMap() || params.size() == 0) {
-      fail(node, owner + " needs 'parameters': a mapping from each parameter to its range [lower, upper]");
+      r_.problem(node, owner + " needs 'parameters': a mapping from each parameter to its range [lower, upper]");
+      return;
     }
     std::vector<ParameterRange> ranges;
     for (const auto& kv : params) {
-      const YAML::Node& r = kv.second;
-      if (!r.IsSequence() || r.size() != 2)
-        fail(r, owner + ": the range of '" + kv.first.as<std::string>() + "' must be [lower, upper]");
-      ParameterRange range{kv.first.as<std::string>(), number(r[0], "a range bound"), number(r[1], "a range bound")};
-      if (!(range.upper > range.lower))
-        fail(r, owner + ": the range of '" + range.name + "' is empty (lower >= upper)");
-      ranges.push_back(range);
+      const YAML::Node& range_node = kv.second;
+      const std::string parameter = kv.first.Scalar();
+      if (!range_node.IsSequence() || range_node.size() != 2) {
+        r_.problem(range_node, owner + ": the range of '" + parameter + "' must be [lower, upper]");
+        continue;
+      }
+      const auto lower = number(range_node[0], "a range bound");
+      const auto upper = number(range_node[1], "a range bound");
+      if (!lower || !upper) continue;
+      if (!(*upper > *lower)) {
+        r_.problem(range_node, owner + ": the range of '" + parameter + "' is empty (lower >= upper)");
+        continue;
+      }
+      ranges.push_back(ParameterRange{parameter, *lower, *upper});
     }
+    if (ranges.size() != params.size()) return;  // the examples' 'at' lists could not be checked
     Eigen::VectorXd base = rest_configuration(g);
     if (node["base"]) {
-      const std::string base_name = scalar(node["base"], "base");
-      const std::size_t b = pose_ref(node["base"], base_name, g);
-      if (g.poses_[b].blended()) fail(node["base"], owner + ": its base must be a fixed pose");
-      base = g.poses_[b].configuration;
+      if (const auto b = named_pose(node["base"], "base", g)) {
+        if (g.poses_[*b].blended()) {
+          r_.problem(node["base"], owner + ": its base must be a fixed pose");
+        } else if (static_cast<std::size_t>(g.poses_[*b].configuration.size()) == g.dof_) {
+          base = g.poses_[*b].configuration;
+        }
+      }
     }
     const YAML::Node examples = node["examples"];
-    if (!examples || !examples.IsSequence() || examples.size() == 0) fail(node, owner + " needs a list of 'examples'");
+    if (!examples || !examples.IsSequence() || examples.size() == 0) {
+      r_.problem(node, owner + " needs a list of 'examples'");
+      return;
+    }
     std::vector<BlendExample> list;
     for (std::size_t i = 0; i < examples.size(); ++i) {
       const YAML::Node e = examples[i];
       const std::string where = owner + ", example " + std::to_string(i + 1);
-      if (!e.IsMap()) fail(e, where + " must be a mapping with 'at' and 'joints'");
+      if (!e.IsMap()) {
+        r_.problem(e, where + " must be a mapping with 'at' and 'joints'");
+        continue;
+      }
       check_keys(e, {"at", "joints"}, where);
+      BlendExample ex;
       const YAML::Node at = e["at"];
       if (!at || !at.IsSequence() || at.size() != ranges.size()) {
-        fail(e, where + ": 'at' must list " + std::to_string(ranges.size()) + " parameter values");
+        r_.problem(e, where + ": 'at' must list " + std::to_string(ranges.size()) + " parameter values");
+      } else {
+        ex.parameters.resize(static_cast<Eigen::Index>(ranges.size()));
+        for (std::size_t k = 0; k < ranges.size(); ++k) {
+          const auto v = number(at[k], where + ": " + ranges[k].name);
+          if (!v) continue;
+          if (*v < ranges[k].lower || *v > ranges[k].upper) {
+            r_.problem(at[k], where + ": " + ranges[k].name + " is outside its range");
+            continue;
+          }
+          ex.parameters[static_cast<Eigen::Index>(k)] = *v;
+        }
       }
-      BlendExample ex;
-      ex.parameters.resize(static_cast<Eigen::Index>(ranges.size()));
-      for (std::size_t k = 0; k < ranges.size(); ++k) {
-        const double v = number(at[k], where + ": " + ranges[k].name);
-        if (v < ranges[k].lower || v > ranges[k].upper)
-          fail(at[k], where + ": " + ranges[k].name + " is outside its range");
-        ex.parameters[static_cast<Eigen::Index>(k)] = v;
+      if (!e["joints"]) {
+        r_.problem(e, where + " needs 'joints'");
+        continue;
       }
-      if (!e["joints"]) fail(e, where + " needs 'joints'");
       ex.configuration = joints(e["joints"], base, where);
       list.push_back(std::move(ex));
     }
+    if (r_.problems().size() != problems_before) return;
     try {
       g.poses_[*g.find_pose(name)].blend.emplace(name, std::move(ranges), std::move(list));
     } catch (const MotorError& e) {
-      fail(node, e.what());
+      r_.problem(node, e.what());
     }
   }
 
   void read_babbling(const YAML::Node& node, PoseGraph& g) {
-    if (!node.IsMap()) fail(node, "'babbling' must be a mapping from zones to lists of poses");
+    if (!node.IsMap()) {
+      r_.problem(node, "'babbling' must be a mapping from zones to lists of poses");
+      return;
+    }
     for (const auto& kv : node) {
-      const std::string zone = kv.first.as<std::string>();
-      if (!kv.second.IsSequence() || kv.second.size() == 0)
-        fail(kv.second, "babbling zone '" + zone + "' needs a list of poses");
+      const std::string zone = kv.first.Scalar();
+      if (!kv.second.IsSequence() || kv.second.size() == 0) {
+        r_.problem(kv.second, "babbling zone '" + zone + "' needs a list of poses");
+        continue;
+      }
       auto& list = g.babbling_[zone];
       for (const auto& item : kv.second) {
-        const std::size_t p = pose_ref(item, scalar(item, "a babbling pose"), g);
-        if (g.poses_[p].blended()) fail(item, "babbling pose '" + g.poses_[p].name + "' must be a fixed pose");
-        g.poses_[p].zone = zone;
-        list.push_back(p);
+        const auto p = named_pose(item, "a babbling pose", g);
+        if (!p) continue;
+        if (g.poses_[*p].blended()) {
+          r_.problem(item, "babbling pose '" + g.poses_[*p].name + "' must be a fixed pose");
+          continue;
+        }
+        g.poses_[*p].zone = zone;
+        list.push_back(*p);
       }
     }
   }
 
   void read_movement(const YAML::Node& key, const YAML::Node& node, PoseGraph& g) {
     Movement m;
-    m.name = key.as<std::string>();
+    m.name = key.Scalar();
     const std::string owner = "movement '" + m.name + "'";
-    if (g.find_movement(m.name)) fail(key, owner + " is defined twice");
-    if (!node.IsMap())
-      fail(node.IsNull() ? key : node, owner + " must be a mapping with a 'path'");  // a null node marks the next token
+    if (g.find_movement(m.name)) {
+      r_.problem(key, owner + " is defined twice");
+      return;
+    }
+    if (!node.IsMap()) {
+      // A null node marks the next token: report it at the movement's name.
+      r_.problem(node.IsNull() ? key : node, owner + " must be a mapping with a 'path'");
+      return;
+    }
     check_keys(node, {"zone", "doc", "contacts", "path"}, owner);
-    if (node["zone"]) m.zone = scalar(node["zone"], "zone");
-    if (node["doc"]) m.doc = scalar(node["doc"], "doc");
+    if (node["zone"]) m.zone = scalar(node["zone"], "zone").value_or("");
+    if (node["doc"]) m.doc = scalar(node["doc"], "doc").value_or("");
     if (const YAML::Node contacts = node["contacts"]) {
-      if (!contacts.IsSequence()) fail(contacts, owner + ": 'contacts' must be a list of link names");
-      for (const auto& c : contacts) {
-        const std::string link = scalar(c, "a contact link");
-        if (!model_.find_link(link)) {
+      if (!contacts.IsSequence()) r_.problem(contacts, owner + ": 'contacts' must be a list of link names");
+      for (std::size_t i = 0; contacts.IsSequence() && i < contacts.size(); ++i) {
+        const YAML::Node c = contacts[i];
+        const auto link = scalar(c, "a contact link");
+        if (!link) continue;
+        if (!model_.find_link(*link)) {
           std::vector<std::string> links;
           for (const auto& l : model_.links()) links.push_back(l.name);
-          std::string message = owner + ": unknown link '" + link + "' in contacts";
-          if (auto near = nearest_name(link, links)) message += " (did you mean '" + *near + "'?)";
-          fail(c, message);
+          std::string message = owner + ": unknown link '" + *link + "' in contacts";
+          if (auto near = nearest_name(*link, links)) message += " (did you mean '" + *near + "'?)";
+          r_.problem(c, message);
+          continue;
         }
-        m.contacts.push_back(link);
+        m.contacts.push_back(*link);
       }
     }
     const YAML::Node path = node["path"];
-    if (!path || !path.IsSequence() || path.size() == 0)
-      fail(path ? path : node, owner + " has no path: give 'path', a list of steps");
+    if (!path || !path.IsSequence() || path.size() == 0) {
+      r_.problem(path ? path : node, owner + " has no path: give 'path', a list of steps");
+      return;
+    }
     for (std::size_t i = 0; i < path.size(); ++i) {
       const YAML::Node s = path[i];
       const std::string where = owner + ", step " + std::to_string(i + 1);
       MovementStep step;
+      std::optional<std::size_t> pose;
       if (s.IsScalar()) {
-        step.pose = pose_ref(s, s.Scalar(), g);
+        pose = pose_ref(s, s.Scalar(), g);
       } else if (s.IsMap()) {
         check_keys(s, {"pose", "duration", "hold", "interpolation"}, where);
-        if (!s["pose"]) fail(s, where + " needs a 'pose'");
-        step.pose = pose_ref(s["pose"], scalar(s["pose"], "pose"), g);
+        if (!s["pose"]) {
+          r_.problem(s, where + " needs a 'pose'");
+        } else {
+          pose = named_pose(s["pose"], "pose", g);
+        }
         if (s["duration"]) {
-          step.duration = number(s["duration"], where + ": duration");
-          if (!(step.duration > 0.0)) fail(s["duration"], where + ": duration must be positive");
+          if (const auto d = number(s["duration"], where + ": duration")) {
+            if (*d > 0.0)
+              step.duration = *d;
+            else
+              r_.problem(s["duration"], where + ": duration must be positive");
+          }
         }
         if (s["hold"]) {
-          step.hold = number(s["hold"], where + ": hold");
-          if (step.hold < 0.0) fail(s["hold"], where + ": hold must not be negative");
+          if (const auto h = number(s["hold"], where + ": hold")) {
+            if (*h >= 0.0)
+              step.hold = *h;
+            else
+              r_.problem(s["hold"], where + ": hold must not be negative");
+          }
         }
         if (s["interpolation"]) {
-          const std::string kind = scalar(s["interpolation"], "interpolation");
-          const std::vector<std::string> kinds{"minimum_jerk", "smooth", "linear"};
+          const std::string kind = scalar(s["interpolation"], "interpolation").value_or("");
           if (kind == "minimum_jerk")
             step.interpolation = Interpolation::MinimumJerk;
           else if (kind == "smooth")
             step.interpolation = Interpolation::Smooth;
           else if (kind == "linear")
             step.interpolation = Interpolation::Linear;
-          else {
-            std::string message = where + ": unknown interpolation '" + kind + "' (minimum_jerk, smooth or linear)";
-            fail(s["interpolation"], message);
+          else if (s["interpolation"].IsScalar()) {
+            r_.problem(s["interpolation"],
+                       where + ": unknown interpolation '" + kind + "' (minimum_jerk, smooth or linear)");
           }
         }
       } else {
-        fail(s, where + " must be a pose name or a mapping with 'pose'");
+        r_.problem(s, where + " must be a pose name or a mapping with 'pose'");
       }
-      const Pose& pose = g.poses_[step.pose];
-      if (pose.blended()) {
-        for (const auto& r : pose.blend->ranges()) {
-          if (std::find(m.parameters.begin(), m.parameters.end(), r.name) == m.parameters.end())
-            m.parameters.push_back(r.name);
+      if (!pose) continue;
+      step.pose = *pose;
+      const Pose& p = g.poses_[step.pose];
+      if (p.blended()) {
+        for (const auto& range : p.blend->ranges()) {
+          if (std::find(m.parameters.begin(), m.parameters.end(), range.name) == m.parameters.end()) {
+            m.parameters.push_back(range.name);
+          }
         }
       }
       m.steps.push_back(step);
@@ -432,7 +533,7 @@ class PoseGraphReader {
     return g.poses_[*g.find_pose(rest_name_)].configuration;
   }
 
-  std::string source_;
+  YamlReader r_;
   std::string rest_name_;
   const robot::RobotModel& model_;
   std::map<std::string, YAML::Node> marks_;
@@ -444,9 +545,7 @@ PoseGraph PoseGraph::parse(const std::string& yaml, const std::string& source, c
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw InputError(
-        SourceLocation{source, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-        "malformed YAML: " + e.msg);
+    throw InputError(YamlReader(source).at(e.mark), "malformed YAML: " + e.msg);
   }
   return PoseGraphReader(source, model).read(root);
 }

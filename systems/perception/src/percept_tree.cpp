@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "selfsim/config/yaml_reader.hpp"
+
 namespace selfsim::perception_system {
 
 int PerceptTree::add(std::unique_ptr<Percept> percept, int parent, double pass_threshold) {
@@ -74,10 +76,6 @@ std::string PerceptTree::outline() const {
 
 namespace {
 
-SourceLocation at(const std::string& file, const YAML::Mark& mark) {
-  return SourceLocation{file, mark.is_null() ? 0 : mark.line + 1, mark.is_null() ? 0 : mark.column + 1};
-}
-
 nlohmann::json yaml_to_json(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Sequence: {
@@ -87,7 +85,7 @@ nlohmann::json yaml_to_json(const YAML::Node& node) {
     }
     case YAML::NodeType::Map: {
       auto out = nlohmann::json::object();
-      for (const auto& kv : node) out[kv.first.as<std::string>()] = yaml_to_json(kv.second);
+      for (const auto& kv : node) out[kv.first.Scalar()] = yaml_to_json(kv.second);
       return out;
     }
     case YAML::NodeType::Scalar: {
@@ -107,38 +105,58 @@ class TreeBuilder {
  public:
   explicit TreeBuilder(const PerceptFactory& factory) : factory_(factory) {}
 
-  // YAML: a node mapping.
-  void add_yaml(const YAML::Node& node, const std::string& file, int parent) {
-    if (!node.IsMap()) throw InputError(at(file, node.Mark()), "a percept must be a mapping with a 'kind'");
-    const SourceLocation where = at(file, node.Mark());
+  // YAML: a node mapping. Its problems, and those its percept's kind finds in its
+  // parameters, go to `r`; a node that cannot be built still has its children checked.
+  void add_yaml(YamlReader& r, const YAML::Node& node, int parent) {
+    if (!node.IsMap()) {
+      r.problem(node, "a percept must be a mapping with a 'kind'");
+      return;
+    }
+    const SourceLocation where = r.at(node);
     std::string kind, name;
     double pass = 0.5;
     YAML::Node children;
     auto params = nlohmann::json::object();
     std::map<std::string, SourceLocation> locations;
+    bool readable = true;
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      const SourceLocation key_at = at(file, kv.first.Mark());
+      const std::string key = kv.first.Scalar();
+      const SourceLocation key_at = r.at(kv.first);
       if (key == "kind" || key == "name") {
-        if (!kv.second.IsScalar()) throw InputError(key_at, "'" + key + "' must be a string");
+        if (!kv.second.IsScalar()) {
+          r.problem(key_at, "'" + key + "' must be a string");
+          readable = false;
+          continue;
+        }
         (key == "kind" ? kind : name) = kv.second.Scalar();
       } else if (key == "pass") {
         double d = 0.0;
         if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, d) || !(d >= 0.0 && d <= 1.0)) {
-          throw InputError(key_at, "'pass' must be a number in [0, 1]");
+          r.problem(key_at, "'pass' must be a number in [0, 1]");
+          continue;
         }
         pass = d;
       } else if (key == "children") {
-        if (!kv.second.IsSequence()) throw InputError(key_at, "'children' must be a list of percepts");
+        if (!kv.second.IsSequence()) {
+          r.problem(key_at, "'children' must be a list of percepts");
+          continue;
+        }
         children = kv.second;
       } else {
         params[key] = yaml_to_json(kv.second);
         locations[key] = key_at;
       }
     }
-    const int index = add(kind, name, pass, PerceptParams(params, locations, where), where, parent);
+    int index = PerceptTree::kRoot;
+    if (readable) {
+      try {
+        index = add(kind, name, pass, PerceptParams(params, locations, where), where, parent);
+      } catch (const InputError& e) {
+        r.problem(e.where(), e.message());  // at the parameter, or at the node
+      }
+    }
     if (children) {
-      for (const auto& child : children) add_yaml(child, file, index);
+      for (const auto& child : children) add_yaml(r, child, index);
     }
   }
 
@@ -204,30 +222,25 @@ class TreeBuilder {
 }  // namespace
 
 PerceptTree parse_percept_tree(const std::string& text, const std::string& file, const PerceptFactory& factory) {
+  YamlReader r(file);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(at(file, e.mark), "is not valid YAML: " + e.msg);
+    throw InputError(r.at(e.mark), "is not valid YAML: " + e.msg);
   }
-  if (!root.IsMap() || !root["percepts"]) {
-    throw InputError(at(file, root.Mark()), "a percept tree file needs a top-level 'percepts' list");
-  }
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (key != "percepts")
-      throw InputError(at(file, kv.first.Mark()), "unknown key '" + key + "'; expected 'percepts'");
-  }
+  if (!root.IsMap()) r.stop(root, "a percept tree file needs a top-level 'percepts' list");
+  r.check_map(root, "the percept tree file", {"percepts"});
   const YAML::Node list = root["percepts"];
-  if (!list.IsSequence()) throw InputError(at(file, list.Mark()), "'percepts' must be a list of percepts");
+  if (!list) r.stop(root, "a percept tree file needs a top-level 'percepts' list");
+  if (!list.IsSequence()) r.stop(list, "'percepts' must be a list of percepts");
   TreeBuilder builder(factory);
   try {
-    for (const auto& node : list) {
-      builder.add_yaml(node, file, PerceptTree::kRoot);
-    }
+    for (const auto& node : list) builder.add_yaml(r, node, PerceptTree::kRoot);
   } catch (const YAML::Exception& e) {
-    throw InputError(at(file, e.mark), e.msg);
+    r.problem(r.at(e.mark), e.msg);
   }
+  r.throw_if_problems();
   return builder.take();
 }
 

@@ -155,7 +155,7 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
       result.percepts.push_back(std::move(datum));
       result.detections.detections.push_back(ps::ImageDetection{colour.object_class, colour.name, centroid.x,
                                                                 centroid.y, box.x, box.y, box.width, box.height,
-                                                                static_cast<double>(area), !is_hand && lit});
+                                                                static_cast<double>(area), !is_hand && lit, hsv});
     }
   }
   return result;

@@ -98,8 +98,6 @@ components:
                                "buttons.yaml"),
                   log);
   register_test_world(runtime.registry(), world);
-  runtime.services().put<sa::WorldView>(world);
-  runtime.services().put<sa::MotionPort>(world);
   runtime.run();
   EXPECT_THAT(world->motion_log(), ElementsAre("push red_lock", "push blue"));
   EXPECT_TRUE(world->object("blue").flag("lit"));
@@ -113,6 +111,46 @@ components:
     }
   }
   EXPECT_TRUE(finished);
+}
+
+TEST(ButtonsRuntime, WithoutAWorldViewTheConfigIsRefusedBeforeTheFirstTick) {
+  // Only the motion port: the library requires the WorldView too, which nobody provides.
+  class MotionsOnly final : public Component {
+   public:
+    explicit MotionsOnly(std::shared_ptr<TestWorld> w) : world_(std::move(w)) {}
+    void configure(selfsim::Setup& setup) override { setup.provide<sa::MotionPort>(world_); }
+    void tick(TickContext&) override {}
+
+   private:
+    std::shared_ptr<TestWorld> world_;
+  };
+  auto world = std::make_shared<TestWorld>();
+  EventLog log;
+  Runtime runtime(parse_config(R"(plugins: {load: [actions_buttons]}
+scheduler: {rate_hz: 100, clock: sim, duration_s: 0.5}
+components:
+  - {name: buttons, type: actions.buttons}
+  - {name: motor, type: motor.motions_only}
+)",
+                               "no_view.yaml"),
+                  log);
+  TypeInfo info{
+      "motor.motions_only",
+      "Provides a MotionPort and nothing else",
+      Stage::Motor,
+      {},
+      [world](const ComponentArgs&) -> std::unique_ptr<Component> { return std::make_unique<MotionsOnly>(world); }};
+  runtime.registry().commit(PluginInfo{"motions_only", "1.0.0", "", "", "", {info.name}}, nullptr, {info});
+  try {
+    runtime.prepare();
+    FAIL() << "prepare() accepted an action library without a WorldView provider";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0],
+              "no_view.yaml:4:5: component 'buttons' (actions.buttons) requires the service "
+              "segmentable_actions::WorldView, which no component of this config provides "
+              "(world.virtual with world_view: true provides it)");
+  }
 }
 
 }  // namespace

@@ -67,9 +67,11 @@ scheduler: {rate_hz: 100, clock: sim, duration_s: 0.1}
 components:
   - {name: buttons, type: actions.buttons}
   - {name: door, type: actions.door, await_plugin: true}
+  - {name: world, type: world.action_test_world}
 )",
                                "hot.yaml"),
                   log);
+  register_test_world(runtime.registry(), std::make_shared<TestWorld>());
   runtime.prepare();
   auto system = runtime.services().find<sa::ActionSystemService>();
   ASSERT_NE(system, nullptr);

@@ -151,12 +151,34 @@ TEST(YamlLibrary, MistakesInAFileNameItsLineAndColumn) {
   const std::string file = (dir / "library.yaml").string();
   EXPECT_THAT(error_of("conditions:\n  lit:\n    parameters: [target]\n    met: {object: target, property: lit}\n"
                        "segments:\n  push:\n    goal: lit\n    motoin: push\n"),
-              HasSubstr(file + ":8:13: unknown key 'motoin'"));
+              HasSubstr(file + ":8:5: unknown key 'motoin' in segment 'push' (did you mean 'motion'?)"));
   EXPECT_THAT(
       error_of("conditions:\n  lit:\n    met:\n      any:\n        - {object: target}\n        - {property: lit}\n"),
       AllOf(HasSubstr(file + ":6:11: a predicate needs 'object'"), HasSubstr("(at conditions.lit.met.any[1])")));
   EXPECT_THAT(error_of("conditions: {lit: [\n"), HasSubstr(file + ":2:1: malformed YAML"));
+  // Two independent mistakes, in a condition and in a segment: both, one a line.
+  EXPECT_THAT(error_of("conditions:\n  lit:\n    met: {object: target, property: lit, equals: [1, 2]}\n"
+                       "segments:\n  push:\n    goal: lit\n    motion: push\n    timeout_ticks: soon\n"),
+              HasSubstr(file +
+                        ":3:50: [1,2] is not a context value (a bool, number, string, \"@object\" or [x, y, z]) "
+                        "(at conditions.lit.met.equals)\n" +
+                        file + ":8:20: expected a number, found \"soon\" (at segments.push.timeout_ticks)"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(YamlLibrary, AnInlineLibraryReportsEveryMistakeWithItsPath) {
+  LibraryHarness h;
+  try {
+    const auto library = nlohmann::json::parse(
+        R"({"conditions": {"lit": {"parameters": ["target"]}}, "segments": {"s": {"motoin": "m"}}})");
+    h.add("actions_yaml", "actions.yaml", {{"library", ParamValue{library}}});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_THAT(what, HasSubstr("library.conditions.lit: a condition needs 'met' (its evaluator)\ncomponent '"));
+    EXPECT_THAT(what,
+                HasSubstr("library.segments.s.motoin: unknown key 'motoin' in segment 's' (did you mean 'motion'?)"));
+  }
 }
 
 }  // namespace

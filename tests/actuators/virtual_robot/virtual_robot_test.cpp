@@ -1,5 +1,5 @@
-// actuator.virtual_robot: it needs its world (a clear error when the world it names is not
-// in the run), publishes the world robot's initial joints when it starts (the pose the
+// actuator.virtual_robot: it needs its world (the config is refused when the world it names
+// is not in the run), publishes the world robot's initial joints when it starts (the pose the
 // guard starts from), and applies each guarded command to the world's robot.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -31,17 +31,17 @@ components:
 
 TEST(VirtualRobot, AWorldThatIsNotInTheRunIsAClearError) {
   EventLog log;
-  log.keep_in_memory();
   Runtime runtime(parse_config(config_text("{}"), kConfigs + "/virtual_robot_test.yaml"), log);
-  runtime.run();
-  bool reported = false;
-  for (const auto& e : log.events()) {
-    if (e.type != "component_failed") continue;
-    reported = true;
-    EXPECT_EQ(e.payload["component"], "robot");
-    EXPECT_THAT(e.payload["error"].get<std::string>(), HasSubstr("no world.virtual component named 'world'"));
+  try {
+    runtime.prepare();  // so `selfsim validate` says it too
+    FAIL() << "a virtual robot without its world was accepted";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_THAT(e.problems()[0], HasSubstr("component 'robot' (actuator.virtual_robot) requires the service "
+                                           "world::VirtualWorld 'world', which no component of this config provides "
+                                           "(a world.virtual component named 'world' provides it; the run has one "
+                                           "named 'room')"));
   }
-  EXPECT_TRUE(reported);
 }
 
 TEST(VirtualRobot, StartsTheGuardAtTheWorldsPoseAndPlaysTheNod) {

@@ -48,7 +48,7 @@ TEST(Cli, VersionNamesTheAbi) {
   Result r = run("version");
   EXPECT_EQ(r.status, 0);
   EXPECT_THAT(r.output, HasSubstr("selfsim 0."));
-  EXPECT_THAT(r.output, HasSubstr("plugin ABI 3"));
+  EXPECT_THAT(r.output, HasSubstr("plugin ABI 4"));
 }
 
 TEST(Cli, PluginsListsTheExamplePluginWithParameters) {
@@ -82,6 +82,20 @@ TEST(Cli, ValidateAcceptsTheDemoAndRefusesABadConfig) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_THAT(bad.output, HasSubstr("bad.yaml:3:46: parameter 'hz' of component 'sensor.example_sine'"));
   EXPECT_THAT(bad.output, HasSubstr("1 problem found"));
+}
+
+TEST(Cli, ValidateRefusesAnActionLibraryWithoutAWorldViewProvider) {
+  auto dir = temp_dir("validate_services");
+  std::ofstream(dir / "no_world.yaml") << "plugins: {load: [actions_buttons]}\ncomponents:\n"
+                                          "  - {name: buttons, type: actions.buttons}\n";
+  Result r = run("validate " + (dir / "no_world.yaml").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no_world.yaml:3:5: component 'buttons' (actions.buttons) requires the service "
+                                  "segmentable_actions::WorldView, which no component of this config provides "
+                                  "(world.virtual with world_view: true provides it)"));
+  EXPECT_THAT(r.output, HasSubstr("requires the service segmentable_actions::MotionPort, which no component of this "
+                                  "config provides (motor.pose_graph provides it)"));
+  EXPECT_THAT(r.output, HasSubstr("2 problems found"));
 }
 
 TEST(Cli, RunWritesTheEventLogAndStats) {

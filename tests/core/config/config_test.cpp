@@ -111,6 +111,23 @@ TEST(Config, UnknownTopLevelKeySuggestsNearest) {
               HasSubstr(path + ":1:1: unknown key 'sheduler' in the config (did you mean 'scheduler'?)"));
 }
 
+TEST(Config, EveryMistakeOfTheFileIsReportedWithItsLocation) {
+  // Two independent mistakes, in different sections: both come back, each where it is.
+  try {
+    (void)parse_config(
+        "scheduler: {rate_hz: 10, clok: sim}\n"
+        "components:\n"
+        "  - {type: sensor.example_sine, stage: sens}\n",
+        "two.yaml");
+    FAIL() << "no error";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 2u) << e.what();
+    EXPECT_EQ(e.problems()[0], "two.yaml:1:26: unknown key 'clok' in 'scheduler' (did you mean 'clock'?)");
+    EXPECT_EQ(e.problems()[1], "two.yaml:3:40: unknown stage 'sens' (did you mean 'sense'?)");
+    EXPECT_EQ(std::string(e.what()), e.problems()[0] + "\n" + e.problems()[1]);
+  }
+}
+
 TEST(Config, BadSchedulerValuesAreNamed) {
   auto path = write_config("sched.yaml", "scheduler:\n  rate_hz: -5\n  clock: wall\n");
   std::string message = validate(path);

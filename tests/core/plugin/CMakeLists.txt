@@ -9,6 +9,8 @@ selfsim_add_test_plugin(fixture_wrong_size SOURCES ${fixtures}/wrong_manifest_si
 selfsim_add_test_plugin(fixture_no_entry SOURCES ${fixtures}/no_entry_plugin.cpp)
 selfsim_add_test_plugin(fixture_slow SOURCES ${fixtures}/slow_register_plugin.cpp)
 selfsim_add_test_plugin(fixture_lifetime SOURCES ${fixtures}/lifetime_plugin.cpp)
+# A component requiring a service nothing provides (the runtime's declared services).
+selfsim_add_test_plugin(fixture_requires_service SOURCES ${fixtures}/requires_service_plugin.cpp)
 # Percept kinds from plugins: one kind, a plugin clashing with it, one named like a type.
 selfsim_add_test_plugin(fixture_percept_kind SOURCES ${fixtures}/percept_kind_plugin.cpp)
 selfsim_add_test_plugin(fixture_same_percept_kind SOURCES ${fixtures}/same_percept_kind_plugin.cpp)

@@ -52,11 +52,12 @@ class MotorPathProbe final : public Component {
  public:
   explicit MotorPathProbe(const ComponentArgs&) {}
   void configure(Setup& setup) override {
-    services_ = &setup.services();
+    world_required_ = setup.require_optional<world::VirtualWorld>("world");
     state_ = setup.consume<robot::JointState>("robot.joint_state");
   }
+  void start() override { world_ = world_required_.get(); }
   void tick(TickContext& tick) override {
-    auto world = services_->find<world::VirtualWorld>("world");
+    const auto& world = world_;
     if (!world || !state_.has_value()) return;
     const Eigen::VectorXd& q = state_.latest()->positions;
     const Eigen::VectorXd& w = world->state().robot_joints;
@@ -68,7 +69,8 @@ class MotorPathProbe final : public Component {
   }
 
  private:
-  Services* services_ = nullptr;
+  Required<world::VirtualWorld> world_required_;
+  std::shared_ptr<world::VirtualWorld> world_;
   Subscriber<robot::JointState> state_;
 };
 

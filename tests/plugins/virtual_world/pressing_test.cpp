@@ -187,6 +187,7 @@ TEST_F(Pressing, TheStateChannelAndTheEventsTellWhatHappened) {
   EXPECT_EQ(ready[0].payload["objects"][0]["size"], nlohmann::json({0.80, 1.20, 0.04}));
   EXPECT_EQ(ready[0].payload["robot"]["name"], "pointer");
   EXPECT_EQ(ready[0].payload["buttons"][0]["locked_by"], "red");
+  EXPECT_EQ(ready[0].payload["buttons"][2]["locks"], "blue");
 
   press(kRed);
   ASSERT_TRUE(h.state.has_value());
@@ -197,8 +198,6 @@ TEST_F(Pressing, TheStateChannelAndTheEventsTellWhatHappened) {
   EXPECT_EQ(s.buttons[0].id, "blue");  // ascending id
   EXPECT_TRUE(s.button("red")->on);
   EXPECT_TRUE(s.button("blue")->locked);
-  EXPECT_EQ(s.button("blue")->locked_by, "red");
-  EXPECT_EQ(s.button("red")->locks, "blue");
   EXPECT_EQ(s.button("red")->top, kRed);
   EXPECT_EQ(s.robot_joints.size(), 3);
   EXPECT_EQ(s.human.size(), 3u);

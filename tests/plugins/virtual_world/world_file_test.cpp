@@ -5,7 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <tuple>
+
 #include "harness.hpp"
+#include "selfsim/segmentable_actions/world_view.hpp"
 
 namespace selfsim::world_test {
 namespace {
@@ -32,11 +36,15 @@ std::string at(const std::string& name, int line, int column) {
 }
 
 TEST(WorldFile, TheShippedButtonWorldLoads) {
-  WorldHarness h(fs::path(SELFSIM_SOURCE_DIR) / "configs/worlds/buttons.yaml");
+  WorldHarness h(fs::path(SELFSIM_SOURCE_DIR) / "configs/worlds/buttons.yaml", {}, {{"world_view", true}});
   ASSERT_EQ(h.world->state().buttons.size(), 3u);
-  EXPECT_EQ(h.button("blue").locked_by, "red");
-  EXPECT_EQ(h.button("red").locks, "blue");
-  EXPECT_TRUE(h.button("green").locked_by.empty());
+  // Which button locks which is the plugin's: its world view says it.
+  auto view = h.services.find<segmentable_actions::WorldView>();
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(view->find("blue")->relation("lock_of"), std::optional<ObjectRef>(ObjectRef{"red"}));
+  EXPECT_EQ(view->find("red")->object_class, "lock");
+  EXPECT_EQ(view->find("green")->object_class, "button");
+  EXPECT_FALSE(view->find("green")->relation("lock_of").has_value());
   EXPECT_EQ(h.button("blue").color, "blue");
   EXPECT_TRUE(h.button("red").on);  // the task starts with blue locked
   EXPECT_TRUE(h.button("blue").locked);
@@ -182,6 +190,26 @@ TEST(WorldFile, LocksMustNameButtonsOfTheWorld) {
   - {id: red, color: red, position: [0.30, -0.2, 0.0]}
 )"),
               HasSubstr(at("duplicate", 4, 5) + ": button id 'red' is also used at " + at("duplicate", 3, 5)));
+}
+
+TEST(WorldFile, ALockWrittenOnEitherSideLocksTheSameWay) {
+  for (const auto& [name, blue, red] :
+       {std::tuple{"lock_by", ", locked_by: red", ""}, std::tuple{"lock_locks", "", ", locks: blue"}}) {
+    SCOPED_TRACE(name);
+    const std::string text = kTable + "buttons:\n" + "  - {id: blue, color: blue, position: [0.30, 0.0, 0.0]" + blue +
+                             "}\n" + "  - {id: red, color: red, position: [0.30, 0.2, 0.0], on: true" + red + "}\n";
+    WorldHarness h(write(std::string(name) + ".yaml", text), {}, {{"world_view", true}});
+    EXPECT_TRUE(h.button("blue").locked);  // red starts on
+    auto view = h.services.find<segmentable_actions::WorldView>();
+    ASSERT_NE(view, nullptr);
+    EXPECT_EQ(view->find("red")->object_class, "lock");
+    EXPECT_EQ(view->find("blue")->relation("lock_of"), std::optional<ObjectRef>(ObjectRef{"red"}));
+    h.step();
+    const auto ready = h.events.of("world_ready");
+    ASSERT_EQ(ready.size(), 1u);
+    EXPECT_EQ(ready[0].payload["buttons"][0]["locked_by"], "red");  // blue
+    EXPECT_EQ(ready[0].payload["buttons"][1]["locks"], "blue");     // red
+  }
 }
 
 TEST(WorldFile, NotYamlOrNoFileIsRefusedNamingTheFile) {

@@ -142,7 +142,8 @@ TEST(VirtualCamera, AnOccludedButtonIsNotSeen) {
 
 TEST(VirtualCamera, WithoutItsWorldItSaysWhichWorldIsMissing) {
   EXPECT_THAT(run_error(run_config("", true, false)),
-              HasSubstr("sensor.virtual_camera 'camera': no world.virtual component named 'world'"));
+              HasSubstr("component 'camera' (sensor.virtual_camera) requires the service world::VirtualWorld "
+                        "'world', which no component of this config provides"));
 }
 
 TEST(VirtualCamera, BadParametersAreNamed) {

@@ -137,6 +137,18 @@ TEST(GuardInputs, AllowedFileRoundTripAndErrors) {
   std::filesystem::remove(file);
 }
 
+TEST(GuardInputs, AllowedFileReportsEveryMistakeAtOnce) {
+  // An unknown key and a short pair: one error, each mistake on its own line with its
+  // file:line:column.
+  const auto file = std::filesystem::temp_directory_path() / "guard_test_allowed_two.yaml";
+  std::ofstream(file) << "robot: leo\nsample: 5\npairs:\n  - [torso, head]\n  - [torso]\n";
+  const std::string msg = error_of([&] { (void)load_allowed_collisions(file); });
+  std::filesystem::remove(file);
+  const std::string name = file.string();
+  EXPECT_EQ(msg, name + ":2:1: unknown key 'sample' in the allowed-collision file (did you mean 'samples'?)\n" + name +
+                     ":5:5: each pair is [link, link] or [link, link, reason]");
+}
+
 TEST(GuardInputs, StoredLeoAllowedFileIsCurrent) {
   const AllowedFile f = load_allowed_collisions(default_allowed_file(guard_test::leo_urdf()));
   EXPECT_EQ(f.robot, "leo");

@@ -415,6 +415,20 @@ TEST(PoseGraphErrors, UnknownKeysSuggestTheNearest) {
                {"movement 'm': unknown link 'hnd' in contacts", "did you mean 'hand'?"});
 }
 
+TEST(PoseGraphErrors, EveryMistakeOfTheFileIsReportedAtOnce) {
+  // Two independent mistakes (a pose's joint, a movement's step): one error holds both,
+  // each on its own line with its file:line:column; where() is the first.
+  const std::string yaml = "poses:\n  rest: {}\n  up: {sholder: 1.0}\nmovements:\n  m: {path: [{pose: up, hld: 1}]}\n";
+  const InputError e = error_of(yaml);
+  const SourceLocation joint = location_of(yaml, "sholder");
+  const SourceLocation key = location_of(yaml, "hld");
+  EXPECT_EQ(e.where().line, joint.line);
+  EXPECT_EQ(e.where().column, joint.column);
+  EXPECT_EQ(std::string(e.what()),
+            joint.str() + ": pose 'up': unknown joint 'sholder' (robot arm) (did you mean 'shoulder'?)\n" + key.str() +
+                ": unknown key 'hld' in movement 'm', step 1 (did you mean 'hold'?)");
+}
+
 TEST(PoseGraphErrors, DurationMustBePositive) {
   expect_error("poses:\n  rest: {}\nmovements:\n  m: {path: [{pose: rest, duration: 0}]}\n", "0}",
                {"movement 'm', step 1: duration must be positive"});

@@ -14,6 +14,7 @@
 
 using namespace selfsim;
 using namespace selfsim::perception_system;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 namespace {
@@ -192,6 +193,25 @@ TEST(PerceptTreeYaml, ErrorsNameFileLineAndColumn) {
   EXPECT_THAT(tree_error("percepts: [\n"), HasSubstr("tree.yaml:"));
   EXPECT_THAT(tree_error("perceptz: []\n"), HasSubstr("'percepts'"));
   EXPECT_THAT(tree_error("percepts:\n  - {kind: lit, state: glowing}\n"), HasSubstr("lit or unlit"));
+}
+
+TEST(PerceptTreeYaml, EveryMistakeOfTheFileIsReportedAtOnce) {
+  // A kind's parameter error (reported at the parameter) and a node's own error, in two
+  // nodes: both in one error, each on its own line with its file:line:column.
+  try {
+    (void)parse_percept_tree("percepts:\n  - {kind: colour, hue: [1, 2]}\n  - {kind: lit, pass: 2}\n", "tree.yaml",
+                             PerceptFactory::with_standard_kinds());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("tree.yaml:2:20: unknown parameter 'hue'", 0), 0u) << what;
+    EXPECT_THAT(what, HasSubstr("\ntree.yaml:3:17: 'pass' must be a number in [0, 1]")) << what;
+    EXPECT_EQ(e.where().line, 2);
+  }
+  // A node that cannot be built still has its children read.
+  EXPECT_THAT(tree_error("percepts:\n  - kind: colur\n    children:\n      - {kind: lit, stat: on}\n"),
+              AllOf(HasSubstr("tree.yaml:2:5: unknown percept kind 'colur'"),
+                    HasSubstr("\ntree.yaml:4:21: unknown parameter 'stat'")));
 }
 
 TEST(PerceptTreeYaml, AMissingFileIsNamed) {

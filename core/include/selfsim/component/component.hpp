@@ -2,15 +2,17 @@
 // matcher, action library, world, actuator...) is a Component made by a factory from
 // checked parameters.
 //
-// Lifecycle: construct (read parameters) -> configure (declare bus channels; nothing
-// else, so `selfsim validate` can run it) -> start (acquire devices, sockets, threads)
-// -> tick, tick, ... -> stop. A component on the motor path also implements
+// Lifecycle: construct (read parameters) -> configure (declare bus channels and the
+// services it provides and requires; nothing else, so `selfsim validate` can run it)
+// -> start (acquire devices, sockets, threads; required services are there) -> tick,
+// tick, ... -> stop. A component on the motor path also implements
 // hold_last_safe_pose(), which the scheduler calls when anything on that path fails.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -38,11 +40,12 @@ struct ComponentArgs {
   RobotModelRef robot;
 };
 
-// What configure() sees: the bus, for declaring channels, and the run's shared services.
+// What configure() sees: the bus, for declaring channels, and the run's shared services,
+// for declaring the services it provides and requires.
 class Setup {
  public:
-  Setup(Bus& bus, Services& services, std::string component_name)
-      : bus_(bus), services_(services), name_(std::move(component_name)) {}
+  Setup(Bus& bus, Services& services, std::string component_name, std::string component_type = "")
+      : bus_(bus), services_(services), name_(std::move(component_name)), type_(std::move(component_type)) {}
 
   template <typename T>
   [[nodiscard]] Publisher<T> produce(const std::string& channel) {
@@ -57,13 +60,38 @@ class Setup {
   [[nodiscard]] Subscriber<T> consume_optional(const std::string& channel) {
     return bus_.consume<T>(name_, channel, true);
   }
+
+  // Shares `service` as the T named `instance` ("" for the unnamed one), recorded as this
+  // component's; refuses a second T of that name.
+  template <typename T>
+  void provide(std::shared_ptr<T> service, const std::string& instance = "") {
+    services_.provide<T>(std::move(service), instance, name_, type_);
+  }
+  // A service this component needs: once every component is configured, the run checks
+  // that one provides it (refusing the config with a sentence naming both otherwise), and
+  // the handle's get() gives it from start() on.
+  template <typename T>
+  [[nodiscard]] Required<T> require(const std::string& instance = "") {
+    services_.require<T>(instance, name_, type_, false);
+    return Required<T>(&services_, instance, false, name_);
+  }
+  // A service this component can do without: get() gives nullptr when nobody provides it.
+  template <typename T>
+  [[nodiscard]] Required<T> require_optional(const std::string& instance = "") {
+    services_.require<T>(instance, name_, type_, true);
+    return Required<T>(&services_, instance, true, name_);
+  }
+
   [[nodiscard]] const std::string& component_name() const { return name_; }
+  [[nodiscard]] const std::string& component_type() const { return type_; }
+  // Every shared object, for caches made on first use (services().get<T>()).
   [[nodiscard]] Services& services() { return services_; }
 
  private:
   Bus& bus_;
   Services& services_;
   std::string name_;
+  std::string type_;
 };
 
 // What tick() sees: the time and a way to publish events.

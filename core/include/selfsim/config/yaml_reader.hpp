@@ -1,7 +1,8 @@
 // YamlReader: walks the YAML tree of one file and collects every problem as a sentence
 // that starts with the file:line:column it is about, so a reader of a data file (a world,
 // a scenario) reports all of a file's mistakes at once, each where it is. Unknown keys are
-// reported with the nearest known key. The caller throws when problems() is not empty.
+// reported with the nearest known key. The caller throws once when problems() is not
+// empty: report() lists them one a line, throw_if_problems() throws them as an InputError.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -30,8 +31,12 @@ class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
 
+  // Where a node was written; a node that is not in the file (a missing key) is the file.
   [[nodiscard]] SourceLocation at(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
+    return node.IsDefined() ? at(node.Mark()) : SourceLocation{file_, 0, 0};
+  }
+  // Where a mark is, such as a YAML::Exception's when the text is not YAML.
+  [[nodiscard]] SourceLocation at(const YAML::Mark& mark) const {
     if (mark.line < 0) return SourceLocation{file_, 0, 0};
     return SourceLocation{file_, mark.line + 1, mark.column + 1};
   }
@@ -39,9 +44,47 @@ class YamlReader {
 
   void problem(const YAML::Node& node, const std::string& sentence) { problem(at(node), sentence); }
   void problem(const SourceLocation& where, const std::string& sentence) {
+    if (problems_.empty()) {
+      first_where_ = where;
+      first_sentence_ = sentence;
+    }
     problems_.push_back(where.str() + ": " + sentence);
   }
   [[nodiscard]] const std::vector<std::string>& problems() const { return problems_; }
+
+  // Every problem, one a line: the text of the error a caller throws when there are any.
+  [[nodiscard]] std::string report() const {
+    std::string text;
+    for (const auto& p : problems_) text += (text.empty() ? "" : "\n") + p;
+    return text;
+  }
+
+  // Throws an InputError holding every problem when there is any: its where() is the
+  // first problem's location and its what() is report(), one problem a line.
+  void throw_if_problems() const {
+    if (!problems_.empty()) throw_problems();
+  }
+
+  // Records a mistake that leaves nothing more to check (the root is not a mapping) and
+  // throws it with every problem found before it, as throw_if_problems() does.
+  [[noreturn]] void stop(const YAML::Node& node, const std::string& sentence) {
+    problem(node, sentence);
+    throw_problems();
+  }
+
+  // "unknown key 'KEY' in WHAT" with the nearest known key, or the list of them.
+  [[nodiscard]] static std::string unknown_key(const std::string& key, const std::string& what,
+                                               const std::vector<std::string>& known) {
+    std::string sentence = "unknown key '" + key + "' in " + what;
+    if (auto near = nearest_name(key, known)) {
+      sentence += " (did you mean '" + *near + "'?)";
+    } else {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      sentence += "; the keys are " + list;
+    }
+    return sentence;
+  }
 
   // Whether `node` is a mapping; reports its unknown keys (with the nearest known one).
   bool check_map(const YAML::Node& node, const std::string& what, const std::vector<std::string>& known) {
@@ -52,15 +95,7 @@ class YamlReader {
     for (const auto& kv : node) {
       const std::string key = kv.first.Scalar();
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string sentence = "unknown key '" + key + "' in " + what;
-      if (auto near = nearest_name(key, known)) {
-        sentence += " (did you mean '" + *near + "'?)";
-      } else {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        sentence += "; the keys are " + list;
-      }
-      problem(kv.first, sentence);
+      problem(kv.first, unknown_key(key, what, known));
     }
     return true;
   }
@@ -180,8 +215,16 @@ class YamlReader {
   }
 
  private:
+  [[noreturn]] void throw_problems() const {
+    std::string message = first_sentence_;
+    for (std::size_t i = 1; i < problems_.size(); ++i) message += "\n" + problems_[i];
+    throw InputError(first_where_, message);
+  }
+
   std::string file_;
   std::vector<std::string> problems_;
+  SourceLocation first_where_;
+  std::string first_sentence_;
 };
 
 }  // namespace selfsim

@@ -32,7 +32,8 @@
 //      gained robot_bodies().
 //   3: percept kinds became extensions (ExtensionInfo, PluginRegistrar::add_extension,
 //      PluginInfo::extensions); the kernel includes no system header.
-#define SELFSIM_PLUGIN_ABI_VERSION 3u
+//   4: declared services: Setup::provide, require, require_optional, Required<T>; Services records them.
+#define SELFSIM_PLUGIN_ABI_VERSION 4u
 #define SELFSIM_PLUGIN_ENTRY_SYMBOL "selfsim_plugin_entry"
 
 #if defined(__clang__)

@@ -1,13 +1,24 @@
-// What a plugin's source includes. Declare the plugin once, then register its types:
+// What a plugin's source includes. Declare the plugin once, then register its types; each
+// type declares its parameters on its class, next to the constructor that reads them:
 //
 //   #include "selfsim/plugin/plugin.hpp"
 //
-//   class Sine final : public selfsim::Component { ... };
+//   class Sine final : public selfsim::Component {
+//    public:
+//     static std::vector<selfsim::ParamSpec> params() {
+//       return {selfsim::ParamSpec::Double("hz", 1.0, "Frequency").range(0, 100)};
+//     }
+//     explicit Sine(const selfsim::ComponentArgs& args) : hz_(args.params.get_double("hz")) {}
+//     ...
+//   };
 //
 //   SELFSIM_PLUGIN(example, "1.0.0") {
-//     registrar.add<Sine>("sensor.example_sine", "A sine wave on a channel",
-//                         {selfsim::ParamSpec::Double("hz", 1.0, "Frequency").range(0, 100)});
+//     registrar.add<Sine>("sensor.example_sine", "A sine wave on a channel");  // schema: Sine::params()
 //   }
+//
+// `registrar.add<T>(name, summary, stage)` also sets the stage. The older form with the
+// list as the third argument, add<T>(name, summary, {ParamSpec...}), still serves a class
+// that declares no params(); for one that does it does not compile.
 //
 // A plugin may also add extensions that a system builds from, through that system's
 // helper; for example a percept kind for every percept tree (`kind: pressure` in a tree

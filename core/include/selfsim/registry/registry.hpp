@@ -9,6 +9,7 @@
 #pragma once
 
 #include <any>
+#include <concepts>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -70,18 +71,70 @@ struct ExtensionInfo {
   [[nodiscard]] std::string short_name() const { return name.substr(name.find('.') + 1); }
 };
 
+// A component type that declares its parameter schema on its class, next to the
+// constructor that reads it (BehaviorTree.CPP's providedPorts() habit):
+//   static std::vector<ParamSpec> params();
+template <typename T>
+concept DeclaresParams = requires {
+  T::params();
+};
+
 // What a plugin's register function sees; collects types and extensions until the loader
 // commits them.
 class PluginRegistrar {
  public:
   void add(TypeInfo info);
 
-  // A component type. A T constructible from (const ComponentArgs&, const Registry&) gets
-  // the registry it is created through (see RegistryComponentFactory); otherwise T is
-  // constructed from the ComponentArgs alone.
+  // A component type, with the schema T declares (`static std::vector<ParamSpec>
+  // params()`; none if T declares none) and the role's stage or `stage`:
+  //   registrar.add<MySensor>("sensor.my_sensor", "What it does, in one line");
+  // A T constructible from (const ComponentArgs&, const Registry&) gets the registry it is
+  // created through (see RegistryComponentFactory); otherwise T is constructed from the
+  // ComponentArgs alone.
   template <typename T>
-  void add(std::string name, std::string summary, std::vector<ParamSpec> params = {},
+  void add(std::string name, std::string summary) {
+    add_type<T>(std::move(name), std::move(summary), declared_params<T>(), std::nullopt);
+  }
+  template <typename T, typename S>
+  requires std::convertible_to<S, std::optional<Stage>>
+  void add(std::string name, std::string summary, S stage) {
+    add_type<T>(std::move(name), std::move(summary), declared_params<T>(), std::optional<Stage>(stage));
+  }
+
+  // A component type whose schema is given here, for a T that declares no params()
+  // (the older style, kept for plugins built outside this tree). A T that declares
+  // params() is refused at compile time: its schema has one place.
+  template <typename T>
+  void add(std::string name, std::string summary, std::vector<ParamSpec> params,
            std::optional<Stage> stage = std::nullopt) {
+    static_assert(!DeclaresParams<T>,
+                  "PluginRegistrar::add<T>(name, summary, params, ...): T declares static params(), so its "
+                  "parameters are declared twice; register it with add<T>(name, summary) or "
+                  "add<T>(name, summary, stage), which use T::params()");
+    add_type<T>(std::move(name), std::move(summary), std::move(params), stage);
+  }
+
+  // An extension for a system (systems wrap this in a typed helper, e.g.
+  // perception_system::add_percept_kind(registrar, "percept.pressure", summary, builder)).
+  void add_extension(ExtensionInfo info);
+
+  [[nodiscard]] std::vector<TypeInfo>& types() { return types_; }
+  [[nodiscard]] std::vector<ExtensionInfo>& extensions() { return extensions_; }
+
+ private:
+  template <typename T>
+  static std::vector<ParamSpec> declared_params() {
+    if constexpr (DeclaresParams<T>) {
+      static_assert(std::is_convertible_v<decltype(T::params()), std::vector<ParamSpec>>,
+                    "T::params() must return std::vector<ParamSpec>");
+      return T::params();
+    } else {
+      return {};
+    }
+  }
+
+  template <typename T>
+  void add_type(std::string name, std::string summary, std::vector<ParamSpec> params, std::optional<Stage> stage) {
     TypeInfo info{std::move(name), std::move(summary), stage, std::move(params), nullptr};
     if constexpr (std::is_constructible_v<T, const ComponentArgs&, const Registry&>) {
       info.factory_with_registry = [](const ComponentArgs& args,
@@ -94,14 +147,6 @@ class PluginRegistrar {
     add(std::move(info));
   }
 
-  // An extension for a system (systems wrap this in a typed helper, e.g.
-  // perception_system::add_percept_kind(registrar, "percept.pressure", summary, builder)).
-  void add_extension(ExtensionInfo info);
-
-  [[nodiscard]] std::vector<TypeInfo>& types() { return types_; }
-  [[nodiscard]] std::vector<ExtensionInfo>& extensions() { return extensions_; }
-
- private:
   std::vector<TypeInfo> types_;
   std::vector<ExtensionInfo> extensions_;
 };

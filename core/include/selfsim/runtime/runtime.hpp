@@ -1,6 +1,6 @@
 // Runtime: turns a Config into a running system. It loads the plugins, builds and
-// configures every component, checks the bus wiring (all of this is `selfsim
-// validate`), then runs the scheduler. While running it accepts new plugins and
+// configures every component, checks the bus wiring and that every required service
+// has a provider (all of this is `selfsim validate`), then runs the scheduler. While running it accepts new plugins and
 // components from other threads (the control interface, the watched folder): they are
 // loaded and configured off the tick thread and join at a tick boundary.
 #pragma once
@@ -48,6 +48,8 @@ class Runtime {
   // selfsim::Error with the loader's sentence (the running system is unchanged).
   PluginInfo hot_load(const std::string& path);
   // Thread-safe: builds and configures a component, which joins at the next tick boundary.
+  // Throws ValidationError (and emits component_rejected) if it cannot be built or
+  // requires a service that no component provides.
   void hot_add(const ComponentConfig& component);
   // Starts a thread that hot-loads each new plugin file appearing in `folder`.
   void watch_folder(const std::string& folder, double interval_s);
@@ -64,8 +66,10 @@ class Runtime {
   [[nodiscard]] static std::uint64_t component_seed(std::uint64_t run_seed, const std::string& name);
 
  private:
-  // Builds and configures one component; appends problems instead of throwing.
-  std::optional<ScheduledComponent> build(const ComponentConfig& component, std::vector<std::string>& problems);
+  // Builds and configures one component; appends problems instead of throwing. One that
+  // `joins_running` must also find every service it requires (else it is refused).
+  std::optional<ScheduledComponent> build(const ComponentConfig& component, std::vector<std::string>& problems,
+                                          bool joins_running);
   void emit(const std::string& type, nlohmann::json payload);
   void emit_plugin_loaded(const PluginInfo& info);
   void watch_loop(std::string folder, double interval_s);

@@ -30,8 +30,9 @@ std::vector<ParamSpec> ActionLibraryComponent::common_params() {
 }
 
 void ActionLibraryComponent::configure(Setup& setup) {
-  services_ = &setup.services();
-  system_ = services_->get<ActionSystemService>();
+  system_ = setup.services().get<ActionSystemService>();
+  world_ = setup.require<WorldView>();
+  motions_ = setup.require<MotionPort>();
   if (!added_ && pending_) {
     try {
       system_->repertoire().add(std::move(*pending_));
@@ -43,21 +44,14 @@ void ActionLibraryComponent::configure(Setup& setup) {
   }
 }
 
-bool ActionLibraryComponent::try_bind() {
-  if (!system_ || !services_) return false;
-  if (system_->executive()) return true;
-  auto world = services_->find<WorldView>();
-  auto motions = services_->find<MotionPort>();
-  if (!world || !motions) return false;
-  system_->bind(std::move(world), std::move(motions));
-  return true;
+// The run checked that both services have providers, so they are there now; the first
+// library component to start binds them (a hot-added one finds the executive bound).
+void ActionLibraryComponent::start() {
+  if (!system_->executive()) system_->bind(world_.get(), motions_.get());
 }
 
-void ActionLibraryComponent::start() { try_bind(); }
-
 void ActionLibraryComponent::tick(TickContext& tick) {
-  if (!try_bind()) return;
-  if (!goal_.empty() && !goal_activation_) {
+  if (!goal_.empty() && !goal_activation_ && system_->executive() != nullptr) {
     std::vector<std::pair<std::string, Value>> parameters;
     if (goal_parameters_.is_object()) {
       for (const auto& [key, value] : goal_parameters_.items()) {

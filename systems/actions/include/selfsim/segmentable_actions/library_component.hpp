@@ -1,8 +1,9 @@
 // The component an action library plugin registers (actions.buttons, actions.door...):
 // on configure it adds its library to the run's ActionSystemService (so it is at once in
-// the repertoire and the motion registry, also when hot-added); once the run has a world
-// and a motion port (services WorldView and MotionPort) it binds them and ticks the
-// executive, once per tick whichever library component runs first, emitting
+// the repertoire and the motion registry, also when hot-added). It requires the run's
+// WorldView and MotionPort (declared services, so a config without their providers is
+// refused up front); the first library component to start binds them, and each tick the
+// executive runs, once per tick whichever library component runs first, emitting
 // activation_finished events. Optionally it activates a goal when the run starts
 // (parameters `goal` and `goal_parameters`). Its destructor removes its library.
 //
@@ -38,14 +39,13 @@ class ActionLibraryComponent : public Component {
   [[nodiscard]] const std::shared_ptr<ActionSystemService>& system() const noexcept { return system_; }
 
  private:
-  bool try_bind();
-
   std::string component_;
   std::string library_name_;
   std::optional<ActionLibrary> pending_;  // until configure() adds it
   std::string goal_;
   nlohmann::json goal_parameters_;
-  Services* services_ = nullptr;
+  Required<WorldView> world_;
+  Required<MotionPort> motions_;
   std::shared_ptr<ActionSystemService> system_;
   bool added_ = false;
   std::optional<ActivationId> goal_activation_;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "selfsim/component/services.hpp"
 #include "selfsim/context/value.hpp"
 
 namespace selfsim::segmentable_actions {
@@ -51,3 +52,11 @@ class MotionPort {
 };
 
 }  // namespace selfsim::segmentable_actions
+
+// The run's MotionPort is an unnamed declared service (Setup::provide / Setup::require).
+namespace selfsim {
+template <>
+struct ServiceProvidedBy<segmentable_actions::MotionPort> {
+  static constexpr const char* text = "motor.pose_graph provides it";
+};
+}  // namespace selfsim

@@ -1,9 +1,10 @@
 // The run's shared Action System (one per run, a selfsim::Services entry): the
 // Repertoire every action library adds to, the Context Tree with the robot's execution
-// root ("robot"), and the Executive once a world and a motion port are bound. The Belief
-// System and the Motor System make those available as services (put<WorldView>,
-// put<MotionPort>); the action library components bind them and tick the executive once
-// per scheduler tick, whichever of them runs first.
+// root ("robot"), and the Executive once a world and a motion port are bound. Other
+// components provide those as declared services (world.virtual the WorldView,
+// motor.pose_graph the MotionPort); the action library components require them, bind
+// them when they start and tick the executive once per scheduler tick, whichever of
+// them runs first. Made on first use (Services::get), with no provider component.
 #pragma once
 
 #include <cstdint>

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "selfsim/component/services.hpp"
 #include "selfsim/context/value.hpp"
 
 namespace selfsim::segmentable_actions {
@@ -59,3 +60,11 @@ class WorldView {
 };
 
 }  // namespace selfsim::segmentable_actions
+
+// The run's WorldView is an unnamed declared service (Setup::provide / Setup::require).
+namespace selfsim {
+template <>
+struct ServiceProvidedBy<segmentable_actions::WorldView> {
+  static constexpr const char* text = "world.virtual with world_view: true provides it";
+};
+}  // namespace selfsim

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "selfsim/perception_system/percept_datum.hpp"
+
 namespace selfsim::perception_system {
 
 struct CameraFrame {
@@ -37,6 +39,7 @@ struct ImageDetection {
   int x = 0, y = 0, w = 0, h = 0;  // bounding box, pixels
   double area = 0.0;               // pixels
   bool lit = false;
+  Hsv mean_colour;  // the mean colour of the blob's pixels (what to draw it in)
 };
 
 struct ImageDetections {

@@ -1,9 +1,11 @@
 // VirtualWorld: the simulated scene the virtual robot, the virtual human and the virtual
-// cameras share: a table, buttons (a lockable one and the button
-// that locks it), the robot's links following its joint state, the human's hand and arm.
-// The `world.virtual` plugin implements it with Bullet and installs it as a
-// selfsim::Services entry named after its component; other components find it with
-// `services.find<world::VirtualWorld>(NAME)`.
+// cameras share: a table, buttons, the robot's links following its joint state, the
+// human's hand and arm. What a camera or a test can observe of a button is here (its
+// place, size, depth, whether it is on and whether its cap is held); which button locks
+// which is the world plugin's business (its world file, events and world view).
+// The `world.virtual` plugin implements it with Bullet and provides it as a declared
+// service named after its component; other components require it by that name
+// (`setup.require<world::VirtualWorld>(NAME)`).
 //
 // Everything here is called on the tick thread. The world steps in the sense stage of
 // each tick: it places the robot at the joints set since the last step and the human's
@@ -17,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "selfsim/component/services.hpp"
 #include "selfsim/guard/world.hpp"
 #include "selfsim/util/error.hpp"
 
@@ -29,8 +32,8 @@ class WorldError : public Error {
   ~WorldError() override;  // defined in the core: see selfsim::Error
 };
 
-// One button as the world reports it. A press (the cap pushed down past `press_depth`)
-// toggles `on`; a locked button's cap does not move.
+// One button as the world reports it: what can be seen of it. A press (the cap pushed
+// down past its press depth) toggles `on`; a locked button's cap does not move.
 struct ButtonState {
   std::string id;                                 // "blue"
   std::string color;                              // "blue"
@@ -38,9 +41,7 @@ struct ButtonState {
   double radius = 0.0;                            // m
   double depth = 0.0;                             // how far the cap is pushed down now (m)
   bool on = false;
-  bool locked = false;    // held by its lock: the cap cannot move
-  std::string locks;      // the button this one locks when on ("" for none)
-  std::string locked_by;  // the button that locks this one ("" for none)
+  bool locked = false;  // held: the cap cannot move
 };
 
 // One part of the human (the world file names them: hand, forearm, upper_arm...).
@@ -88,3 +89,11 @@ class VirtualWorld {
 };
 
 }  // namespace selfsim::world
+
+// A VirtualWorld is a declared service named after its world.virtual component.
+namespace selfsim {
+template <>
+struct ServiceProvidedBy<world::VirtualWorld> {
+  static constexpr const char* text = "a world.virtual component named '{instance}' provides it";
+};
+}  // namespace selfsim
