@@ -4,6 +4,7 @@
 // and ticked one tick at a time with the events it publishes kept in memory.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -18,9 +19,10 @@ namespace selfsim::test_support {
 class ComponentRig {
  public:
   // `plugin_file`: the plugin's .so; `params`: JSON values by parameter name (strings,
-  // booleans, integers and numbers become those parameter types, anything else stays JSON).
+  // booleans, integers, numbers and lists of strings become those parameter types, anything else stays JSON).
+  // `robot`: the config's `robot:` block, for components that load the robot's model.
   ComponentRig(const std::string& plugin_file, const std::string& type, const nlohmann::json& params,
-               std::string name = "rig")
+               std::string name = "rig", RobotModelRef robot = {})
       : name_(std::move(name)) {
     PluginLoader(registry_).load(plugin_file);
     log_.keep_in_memory();
@@ -29,6 +31,7 @@ class ComponentRig {
     ComponentArgs args;
     args.name = name_;
     args.type = type;
+    args.robot = std::move(robot);
     for (const auto& spec : registered->info.params) {
       if (spec.default_value) args.params.set(spec.name, *spec.default_value);
     }
@@ -41,6 +44,9 @@ class ComponentRig {
         args.params.set(key, value.get<std::int64_t>());
       } else if (value.is_number()) {
         args.params.set(key, value.get<double>());
+      } else if (value.is_array() &&
+                 std::all_of(value.begin(), value.end(), [](const auto& v) { return v.is_string(); })) {
+        args.params.set(key, value.get<std::vector<std::string>>());
       } else {
         args.params.set(key, value);
       }
@@ -61,6 +67,12 @@ class ComponentRig {
     return bus_.consume<T>("test", channel);
   }
 
+  // A producer on one of the channels the component consumes, as another component would hold it.
+  template <typename T>
+  [[nodiscard]] Publisher<T> produce(const std::string& channel) {
+    return bus_.produce<T>("test", channel);
+  }
+
   void start() {
     component_->start();
     started_ = true;
@@ -71,7 +83,14 @@ class ComponentRig {
   }
   // Tick `index` at t = index * dt, as the scheduler runs it.
   void tick(std::uint64_t index, double dt) {
+    tick(index, dt, [] {});
+  }
+  // The same, with `inputs` posting this tick's values on the component's input channels
+  // first (after the bus cleared the last tick's events).
+  template <typename Inputs>
+  void tick(std::uint64_t index, double dt, Inputs&& inputs) {
     bus_.begin_tick(index);
+    inputs();
     TickContext context(static_cast<double>(index) * dt, dt, index, log_, name_);
     component_->tick(context);
   }
