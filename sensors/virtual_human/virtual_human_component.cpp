@@ -91,6 +91,7 @@ vh::SuitOptions suit_from(const json& j, const std::string& component) {
   f.number("offset_m", s.offset_m);
   f.number("noise_deg", s.noise_deg);
   f.number("noise_m", s.noise_m);
+  f.number("cross_talk", s.cross_talk);
   f.number("seed", seed);
   f.done();
   if (seed < 0) throw Error("the suit 'seed' of sensor.virtual_human '" + component + "' must be at least 0");
@@ -184,8 +185,9 @@ class VirtualHuman final : public selfsim::Component {
             "body", json::object(),
             "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
             "forearm, hand, hand_thickness, max_lean_deg"),
-        ParamSpec::Json("suit", json::object(),
-                        "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, seed"),
+        ParamSpec::Json(
+            "suit", json::object(),
+            "The suit's distortion: offset_deg, gain_spread, bend, offset_m, noise_deg, noise_m, cross_talk, seed"),
         ParamSpec::Vec3("rest_palm", Eigen::Vector3d(0.78, 0.15, 0.11),
                         "Where the hand rests, palm down (base frame, m)"),
         ParamSpec::Double("timing_spread", 0.08, "Relative spread of motion durations between repetitions")

@@ -180,7 +180,9 @@ TEST(Suit, NoiseHasTheConfiguredStandardDeviation) {
   quiet.noise_m = 0.0;
   Suit exact(channels, quiet, 11);
   exact.read(truth, reading);
-  for (std::size_t c = 0; c < channels.size(); ++c) EXPECT_EQ(reading[c], exact.distort(c, truth[c]));
+  std::vector<double> without_noise;
+  exact.distort(truth, without_noise);
+  EXPECT_EQ(reading, without_noise);
 }
 
 TEST(Suit, BadOptionsAreRefused) {
@@ -207,3 +209,41 @@ TEST(Suit, BadOptionsAreRefused) {
 }
 
 }  // namespace
+
+TEST(Suit, EachRotationChannelReadsAShareOfItsJointsNextRotation) {
+  const auto channels = body_channels();
+  const Suit suit(channels, SuitOptions{}, 1);
+  const auto joint_of = [](const std::string& name) { return name.substr(0, name.find('.')); };
+  int slipped = 0;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    const SuitChannel& ch = suit.channels()[c];
+    if (!ch.rotation) {
+      EXPECT_EQ(ch.neighbour, c) << ch.name << ": positions read no other channel";
+      continue;
+    }
+    ASSERT_NE(ch.neighbour, c) << ch.name;
+    EXPECT_EQ(joint_of(channels[ch.neighbour]), joint_of(ch.name)) << ch.name;
+    EXPECT_LE(std::abs(ch.cross_talk), SuitOptions{}.cross_talk) << ch.name;
+    // Moving only the neighbour moves this channel's reading by the share.
+    std::vector<double> truth(channels.size(), 0.0), at_zero, moved;
+    suit.distort(truth, at_zero);
+    truth[ch.neighbour] = 30.0;
+    suit.distort(truth, moved);
+    EXPECT_NEAR(moved[c] - at_zero[c], 30.0 * ch.cross_talk, 1e-12) << ch.name;
+    slipped += std::abs(ch.cross_talk) > 0.01;
+  }
+  EXPECT_GE(slipped, 20) << "nearly every rotation channel slipped";
+
+  SuitOptions tight;
+  tight.cross_talk = 0.0;
+  const Suit fitted(channels, tight, 1);
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    EXPECT_EQ(fitted.channels()[c].cross_talk, 0.0);
+    // Cross-talk has its own generator: the suit's character is the same without it.
+    EXPECT_EQ(fitted.channels()[c].offset, suit.channels()[c].offset);
+    EXPECT_EQ(fitted.channels()[c].bend, suit.channels()[c].bend);
+  }
+  SuitOptions loose;
+  loose.cross_talk = 0.6;
+  EXPECT_THROW(Suit(channels, loose, 1), selfsim::Error);
+}
