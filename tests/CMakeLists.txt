@@ -23,12 +23,27 @@ function(selfsim_add_test_plugin NAME)
   target_link_libraries(selfsim_plugin_${NAME} PRIVATE selfsim::systems)
 endfunction()
 
+# One precompiled header that every test program reuses: GoogleTest, gmock, Eigen and JSON
+# are in nearly every test file and were most of its compile time.
+# Its host is a test program too (with no tests), so that it is compiled exactly as they are
+# (an object library would be position-independent code, not a position-independent
+# executable, and GCC would refuse the header).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch_host.cpp "// Hosts the tests' precompiled header.\n")
+add_executable(selfsim_test_pch ${CMAKE_CURRENT_BINARY_DIR}/test_pch_host.cpp)
+target_link_libraries(selfsim_test_pch PRIVATE selfsim::core selfsim::systems GTest::gtest GTest::gmock
+                                               GTest::gtest_main)
+selfsim_test_definitions(selfsim_test_pch)
+selfsim_target_warnings(selfsim_test_pch)
+target_precompile_headers(selfsim_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
+                          <nlohmann/json.hpp> <filesystem> <map> <memory> <string> <vector>)
+
 # One GoogleTest program with a ctest entry per test case, labelled LABEL.
 function(selfsim_add_gtest target label)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE selfsim::core selfsim::systems GTest::gtest GTest::gmock GTest::gtest_main)
   selfsim_test_definitions(${target})
   selfsim_target_warnings(${target})
+  target_precompile_headers(${target} REUSE_FROM selfsim_test_pch)
   add_dependencies(${target} selfsim)
   gtest_discover_tests(${target}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

@@ -46,7 +46,9 @@ RuntimeOptions test_plugins() {
   return options;
 }
 
-std::string test_plugin_file() { return std::string(SELFSIM_TEST_PLUGIN_DIR) + "/selfsim_perception_test_pressure.so"; }
+std::string test_plugin_file() {
+  return (std::filesystem::path(SELFSIM_TEST_PLUGIN_DIR) / "selfsim_perception_test_pressure.so").string();
+}
 
 struct Result {
   int status;
