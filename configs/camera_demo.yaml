@@ -51,7 +51,7 @@ components:
     params:
       graph: robots/leo/posegraph.yaml
       play: [wave, point, reach, nod, shrug, wiggle_right_arm, wiggle_left_arm, wiggle_torso, wiggle_head,
-             wiggle_brows, wiggle_eyes, wiggle_mouth, wiggle_ears]
+             wiggle_right_eye_brow, wiggle_left_eye_brow, wiggle_mouth, wiggle_ears]
   - name: guard
     type: guard.collision
     params: {world: world}

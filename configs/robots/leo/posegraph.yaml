@@ -11,6 +11,8 @@
 #                              mixed by radial basis functions (r^3 plus a linear term): exact at
 #                              every example; parameters outside the ranges are refused
 #   babbling:                  ZONE: [POSE, ...], the basis set motor babbling picks from
+#   held_out:                  ZONE: [POSE, ...], poses babbling never uses, to check a learned
+#                              body map on (selfsim calibrate)
 #   movements:                 NAME: {zone, doc, contacts: [LINK...], path: [STEP...]}
 #                              STEP: POSE or {pose, duration (s, a minimum), hold (s),
 #                              interpolation: minimum_jerk | smooth | linear}
@@ -59,40 +61,102 @@ poses:
   wiggle_torso_b: {torso_yaw: -0.25, torso_pitch: 0.0}
   wiggle_head_a: {neck_yaw: 0.35, neck_roll: 0.15}
   wiggle_head_b: {neck_yaw: -0.35, neck_roll: -0.15}
-  wiggle_brows_a: {right_brow_inner: 0.01, right_brow_middle: 0.01, right_brow_outer: 0.01, left_brow_inner: 0.01,
-                   left_brow_middle: 0.01, left_brow_outer: 0.01}
-  wiggle_brows_b: {right_brow_inner: -0.006, right_brow_middle: -0.004, left_brow_inner: -0.006,
-                   left_brow_middle: -0.004}
-  wiggle_eyes_a: {right_upper_eyelid: 1.1, left_upper_eyelid: 1.1, right_lower_eyelid: -0.6, left_lower_eyelid: -0.6}
-  wiggle_eyes_b: {right_upper_eyelid: -0.2, left_upper_eyelid: -0.2, right_eye_yaw: 0.3, left_eye_yaw: 0.3}
+  wiggle_right_eye_brow_a: {right_brow_inner: 0.01, right_brow_middle: 0.01, right_brow_outer: 0.01, right_upper_eyelid: 1.1,
+                            right_lower_eyelid: -0.6}
+  wiggle_right_eye_brow_b: {right_brow_inner: -0.006, right_brow_middle: -0.004, right_upper_eyelid: -0.2}
+  wiggle_left_eye_brow_a: {left_brow_inner: 0.01, left_brow_middle: 0.01, left_brow_outer: 0.01, left_upper_eyelid: 1.1,
+                           left_lower_eyelid: -0.6}
+  wiggle_left_eye_brow_b: {left_brow_inner: -0.006, left_brow_middle: -0.004, left_upper_eyelid: -0.2}
+  wiggle_eyes_a: {right_eye_yaw: 0.3, left_eye_yaw: 0.3}
+  wiggle_eyes_b: {right_eye_yaw: -0.3, left_eye_yaw: -0.3}
   wiggle_mouth_a: {jaw: 0.15, lower_lip: -0.008, upper_lip: 0.006}
   wiggle_mouth_b: {right_mouth_corner_raise: 0.009, left_mouth_corner_raise: 0.009, right_mouth_corner_stretch: 0.008,
                    left_mouth_corner_stretch: 0.008}
   wiggle_ears_a: {right_ear_pitch: 0.7, left_ear_pitch: 0.7}
   wiggle_ears_b: {right_ear_roll: 0.9, left_ear_roll: 0.9}
   # --- babbling basis sets: poses spread over each zone's joint space ------------------
-  babble_right_arm_1: {right_shoulder_pitch: 1.2, right_shoulder_roll: 0.4, right_elbow: 0.4}
-  babble_right_arm_2: {right_shoulder_pitch: 0.4, right_shoulder_roll: 1.0, right_elbow: 1.2}
-  babble_right_arm_3: {right_shoulder_pitch: 2.0, right_shoulder_roll: 0.3, right_elbow: 1.0, right_shoulder_yaw: -0.4}
-  babble_right_arm_4: {right_shoulder_pitch: 0.8, right_shoulder_roll: 0.2, right_shoulder_yaw: 0.6, right_elbow: 1.6}
-  babble_left_arm_1: {left_shoulder_pitch: 1.2, left_shoulder_roll: 0.4, left_elbow: 0.4}
-  babble_left_arm_2: {left_shoulder_pitch: 0.4, left_shoulder_roll: 1.0, left_elbow: 1.2}
-  babble_left_arm_3: {left_shoulder_pitch: 2.0, left_shoulder_roll: 0.3, left_elbow: 1.0, left_shoulder_yaw: -0.4}
-  babble_left_arm_4: {left_shoulder_pitch: 0.8, left_shoulder_roll: 0.2, left_shoulder_yaw: 0.6, left_elbow: 1.6}
-  babble_torso_1: {torso_yaw: 0.22}
-  babble_torso_2: {torso_yaw: -0.22}
-  babble_torso_3: {torso_pitch: 0.3, right_elbow: 1.7, left_elbow: 1.7}
-  babble_torso_4: {torso_pitch: -0.2, torso_yaw: 0.15}
+  # The arms' 15 (thesis 3.2.2: about 15 poses train a 6-joint arm) are a maximin Latin
+  # hypercube over shoulder pitch [0.3, 1.9], roll [0.05, 1.2], yaw [-0.4, 0.8], elbow
+  # [0.45, 1.85], wrist roll [-0.8, 1.0] and wrist pitch [-0.6, 1.1] (the push uses up to
+  # 1.2 rad of wrist pitch), with the forearm above the table (shoulder pitch + elbow at
+  # least 1.25) and no hand across the chest; the left arm's are the right arm's mirrored.
+  # The check_ poses are six more of the same design that babbling never uses: the
+  # held-out poses a learned map is checked on (`held_out` below).
+  babble_right_arm_1: {right_shoulder_pitch: 0.41, right_shoulder_roll: 1.18, right_shoulder_yaw: 0.55, right_elbow: 1.37, right_wrist_roll: 0.68, right_wrist_pitch: -0.33}
+  babble_right_arm_2: {right_shoulder_pitch: 1.23, right_shoulder_roll: 0.71, right_shoulder_yaw: 0.46, right_elbow: 1.46, right_wrist_roll: 0.54, right_wrist_pitch: -0.38}
+  babble_right_arm_3: {right_shoulder_pitch: 1.76, right_shoulder_roll: 0.39, right_shoulder_yaw: 0.38, right_elbow: 0.67, right_wrist_roll: -0.49, right_wrist_pitch: 0.01}
+  babble_right_arm_4: {right_shoulder_pitch: 1.66, right_shoulder_roll: 0.87, right_shoulder_yaw: -0.39, right_elbow: 0.82, right_wrist_roll: 0.62, right_wrist_pitch: 0.35}
+  babble_right_arm_5: {right_shoulder_pitch: 0.80, right_shoulder_roll: 0.58, right_shoulder_yaw: -0.16, right_elbow: 1.11, right_wrist_roll: 0.83, right_wrist_pitch: -0.08}
+  babble_right_arm_6: {right_shoulder_pitch: 1.21, right_shoulder_roll: 0.82, right_shoulder_yaw: 0.11, right_elbow: 0.77, right_wrist_roll: -0.15, right_wrist_pitch: -0.21}
+  babble_right_arm_7: {right_shoulder_pitch: 1.58, right_shoulder_roll: 1.10, right_shoulder_yaw: 0.16, right_elbow: 0.57, right_wrist_roll: -0.55, right_wrist_pitch: 0.44}
+  babble_right_arm_8: {right_shoulder_pitch: 0.94, right_shoulder_roll: 0.23, right_shoulder_yaw: 0.59, right_elbow: 0.59, right_wrist_roll: 0.83, right_wrist_pitch: 0.80}
+  babble_right_arm_9: {right_shoulder_pitch: 1.13, right_shoulder_roll: 0.77, right_shoulder_yaw: -0.17, right_elbow: 1.29, right_wrist_roll: 0.98, right_wrist_pitch: 0.66}
+  babble_right_arm_10: {right_shoulder_pitch: 1.90, right_shoulder_roll: 0.14, right_shoulder_yaw: 0.03, right_elbow: 0.51, right_wrist_roll: 0.44, right_wrist_pitch: 0.14}
+  babble_right_arm_11: {right_shoulder_pitch: 0.52, right_shoulder_roll: 0.53, right_shoulder_yaw: 0.76, right_elbow: 1.54, right_wrist_roll: 0.25, right_wrist_pitch: 0.24}
+  babble_right_arm_12: {right_shoulder_pitch: 1.04, right_shoulder_roll: 0.73, right_shoulder_yaw: -0.11, right_elbow: 1.00, right_wrist_roll: -0.20, right_wrist_pitch: 0.47}
+  babble_right_arm_13: {right_shoulder_pitch: 1.71, right_shoulder_roll: 0.96, right_shoulder_yaw: 0.49, right_elbow: 1.13, right_wrist_roll: -0.72, right_wrist_pitch: 0.74}
+  babble_right_arm_14: {right_shoulder_pitch: 1.42, right_shoulder_roll: 0.44, right_shoulder_yaw: 0.18, right_elbow: 0.97, right_wrist_roll: -0.33, right_wrist_pitch: 0.92}
+  babble_right_arm_15: {right_shoulder_pitch: 1.30, right_shoulder_roll: 0.27, right_shoulder_yaw: 0.27, right_elbow: 1.79, right_wrist_roll: 0.33, right_wrist_pitch: 0.05}
+  babble_left_arm_1: {left_shoulder_pitch: 0.41, left_shoulder_roll: 1.18, left_shoulder_yaw: 0.55, left_elbow: 1.37, left_wrist_roll: 0.68, left_wrist_pitch: -0.33}
+  babble_left_arm_2: {left_shoulder_pitch: 1.23, left_shoulder_roll: 0.71, left_shoulder_yaw: 0.46, left_elbow: 1.46, left_wrist_roll: 0.54, left_wrist_pitch: -0.38}
+  babble_left_arm_3: {left_shoulder_pitch: 1.76, left_shoulder_roll: 0.39, left_shoulder_yaw: 0.38, left_elbow: 0.67, left_wrist_roll: -0.49, left_wrist_pitch: 0.01}
+  babble_left_arm_4: {left_shoulder_pitch: 1.66, left_shoulder_roll: 0.87, left_shoulder_yaw: -0.39, left_elbow: 0.82, left_wrist_roll: 0.62, left_wrist_pitch: 0.35}
+  babble_left_arm_5: {left_shoulder_pitch: 0.80, left_shoulder_roll: 0.58, left_shoulder_yaw: -0.16, left_elbow: 1.11, left_wrist_roll: 0.83, left_wrist_pitch: -0.08}
+  babble_left_arm_6: {left_shoulder_pitch: 1.21, left_shoulder_roll: 0.82, left_shoulder_yaw: 0.11, left_elbow: 0.77, left_wrist_roll: -0.15, left_wrist_pitch: -0.21}
+  babble_left_arm_7: {left_shoulder_pitch: 1.58, left_shoulder_roll: 1.10, left_shoulder_yaw: 0.16, left_elbow: 0.57, left_wrist_roll: -0.55, left_wrist_pitch: 0.44}
+  babble_left_arm_8: {left_shoulder_pitch: 0.94, left_shoulder_roll: 0.23, left_shoulder_yaw: 0.59, left_elbow: 0.59, left_wrist_roll: 0.83, left_wrist_pitch: 0.80}
+  babble_left_arm_9: {left_shoulder_pitch: 1.13, left_shoulder_roll: 0.77, left_shoulder_yaw: -0.17, left_elbow: 1.29, left_wrist_roll: 0.98, left_wrist_pitch: 0.66}
+  babble_left_arm_10: {left_shoulder_pitch: 1.90, left_shoulder_roll: 0.14, left_shoulder_yaw: 0.03, left_elbow: 0.51, left_wrist_roll: 0.44, left_wrist_pitch: 0.14}
+  babble_left_arm_11: {left_shoulder_pitch: 0.52, left_shoulder_roll: 0.53, left_shoulder_yaw: 0.76, left_elbow: 1.54, left_wrist_roll: 0.25, left_wrist_pitch: 0.24}
+  babble_left_arm_12: {left_shoulder_pitch: 1.04, left_shoulder_roll: 0.73, left_shoulder_yaw: -0.11, left_elbow: 1.00, left_wrist_roll: -0.20, left_wrist_pitch: 0.47}
+  babble_left_arm_13: {left_shoulder_pitch: 1.71, left_shoulder_roll: 0.96, left_shoulder_yaw: 0.49, left_elbow: 1.13, left_wrist_roll: -0.72, left_wrist_pitch: 0.74}
+  babble_left_arm_14: {left_shoulder_pitch: 1.42, left_shoulder_roll: 0.44, left_shoulder_yaw: 0.18, left_elbow: 0.97, left_wrist_roll: -0.33, left_wrist_pitch: 0.92}
+  babble_left_arm_15: {left_shoulder_pitch: 1.30, left_shoulder_roll: 0.27, left_shoulder_yaw: 0.27, left_elbow: 1.79, left_wrist_roll: 0.33, left_wrist_pitch: 0.05}
+  check_right_arm_1: {right_shoulder_pitch: 0.76, right_shoulder_roll: 0.61, right_shoulder_yaw: -0.04, right_elbow: 1.63, right_wrist_roll: 0.07, right_wrist_pitch: 0.95}
+  check_right_arm_2: {right_shoulder_pitch: 0.84, right_shoulder_roll: 0.17, right_shoulder_yaw: -0.28, right_elbow: 0.90, right_wrist_roll: 0.17, right_wrist_pitch: -0.56}
+  check_right_arm_3: {right_shoulder_pitch: 0.37, right_shoulder_roll: 0.36, right_shoulder_yaw: 0.67, right_elbow: 1.76, right_wrist_roll: -0.44, right_wrist_pitch: 1.06}
+  check_right_arm_4: {right_shoulder_pitch: 0.63, right_shoulder_roll: 1.04, right_shoulder_yaw: 0.71, right_elbow: 1.41, right_wrist_roll: -0.06, right_wrist_pitch: 0.55}
+  check_right_arm_5: {right_shoulder_pitch: 1.48, right_shoulder_roll: 0.09, right_shoulder_yaw: -0.32, right_elbow: 1.23, right_wrist_roll: 0.05, right_wrist_pitch: -0.14}
+  check_right_arm_6: {right_shoulder_pitch: 0.59, right_shoulder_roll: 1.02, right_shoulder_yaw: 0.34, right_elbow: 1.67, right_wrist_roll: -0.66, right_wrist_pitch: -0.48}
+  check_left_arm_1: {left_shoulder_pitch: 0.76, left_shoulder_roll: 0.61, left_shoulder_yaw: -0.04, left_elbow: 1.63, left_wrist_roll: 0.07, left_wrist_pitch: 0.95}
+  check_left_arm_2: {left_shoulder_pitch: 0.84, left_shoulder_roll: 0.17, left_shoulder_yaw: -0.28, left_elbow: 0.90, left_wrist_roll: 0.17, left_wrist_pitch: -0.56}
+  check_left_arm_3: {left_shoulder_pitch: 0.37, left_shoulder_roll: 0.36, left_shoulder_yaw: 0.67, left_elbow: 1.76, left_wrist_roll: -0.44, left_wrist_pitch: 1.06}
+  check_left_arm_4: {left_shoulder_pitch: 0.63, left_shoulder_roll: 1.04, left_shoulder_yaw: 0.71, left_elbow: 1.41, left_wrist_roll: -0.06, left_wrist_pitch: 0.55}
+  check_left_arm_5: {left_shoulder_pitch: 1.48, left_shoulder_roll: 0.09, left_shoulder_yaw: -0.32, left_elbow: 1.23, left_wrist_roll: 0.05, left_wrist_pitch: -0.14}
+  check_left_arm_6: {left_shoulder_pitch: 0.59, left_shoulder_roll: 1.02, left_shoulder_yaw: 0.34, left_elbow: 1.67, left_wrist_roll: -0.66, left_wrist_pitch: -0.48}
+  # The torso's 9 (thesis: about 9 train the 2-joint torso): yaw (within +-0.24, where the
+  # hips clear the table) and pitch on a 3 x 3 grid, the elbows bent up when it leans
+  # forward so the hands stay above the table.
+  babble_torso_1: {torso_yaw: -0.24, torso_pitch: -0.15}
+  babble_torso_2: {torso_yaw: 0.0, torso_pitch: -0.15}
+  babble_torso_3: {torso_yaw: 0.24, torso_pitch: -0.15}
+  babble_torso_4: {torso_yaw: -0.24, torso_pitch: 0.12}
+  babble_torso_5: {torso_yaw: 0.0, torso_pitch: 0.12}
+  babble_torso_6: {torso_yaw: 0.24, torso_pitch: 0.12}
+  babble_torso_7: {torso_yaw: -0.24, torso_pitch: 0.4, right_elbow: 1.7, left_elbow: 1.7}
+  babble_torso_8: {torso_yaw: 0.0, torso_pitch: 0.4, right_elbow: 1.7, left_elbow: 1.7}
+  babble_torso_9: {torso_yaw: 0.24, torso_pitch: 0.4, right_elbow: 1.7, left_elbow: 1.7}
+  check_torso_1: {torso_yaw: 0.15, torso_pitch: 0.25, right_elbow: 1.7, left_elbow: 1.7}
+  check_torso_2: {torso_yaw: -0.15, torso_pitch: 0.25, right_elbow: 1.7, left_elbow: 1.7}
+  check_torso_3: {torso_yaw: 0.12, torso_pitch: -0.05}
+  check_torso_4: {torso_yaw: -0.12, torso_pitch: -0.05}
   babble_head_1: {neck_yaw: 0.8, neck_pitch: 0.2}
   babble_head_2: {neck_yaw: -0.8, neck_pitch: -0.2}
   babble_head_3: {neck_roll: 0.3, head_pitch: 0.3}
   babble_head_4: {neck_roll: -0.3, head_pitch: -0.3}
-  babble_brows_1: {right_brow_inner: 0.012, left_brow_inner: 0.012}
-  babble_brows_2: {right_brow_outer: 0.012, left_brow_outer: 0.012, right_brow_inner: -0.008, left_brow_inner: -0.008}
-  babble_brows_3: {right_brow_middle: -0.008, left_brow_middle: -0.008}
-  babble_eyes_1: {right_upper_eyelid: 1.2, left_upper_eyelid: 1.2}
-  babble_eyes_2: {right_upper_eyelid_roll: 0.35, left_upper_eyelid_roll: 0.35, right_upper_eyelid: 0.5, left_upper_eyelid: 0.5}
-  babble_eyes_3: {right_lower_eyelid: -0.8, left_lower_eyelid: -0.8, right_upper_eyelid: -0.25, left_upper_eyelid: -0.25}
+  # The face by the thesis's three regions (3.1.3): each eye with its brow, and the mouth.
+  babble_right_eye_brow_1: {right_brow_inner: 0.012, right_brow_middle: 0.008, right_upper_eyelid: 1.2}
+  babble_right_eye_brow_2: {right_brow_outer: 0.012, right_brow_inner: -0.008, right_upper_eyelid_roll: 0.35,
+                            right_upper_eyelid: 0.5}
+  babble_right_eye_brow_3: {right_brow_middle: -0.008, right_lower_eyelid: -0.8, right_upper_eyelid: -0.25}
+  babble_right_eye_brow_4: {right_brow_inner: -0.006, right_brow_outer: 0.01, right_lower_eyelid: -0.4}
+  babble_left_eye_brow_1: {left_brow_inner: 0.012, left_brow_middle: 0.008, left_upper_eyelid: 1.2}
+  babble_left_eye_brow_2: {left_brow_outer: 0.012, left_brow_inner: -0.008, left_upper_eyelid_roll: 0.35,
+                           left_upper_eyelid: 0.5}
+  babble_left_eye_brow_3: {left_brow_middle: -0.008, left_lower_eyelid: -0.8, left_upper_eyelid: -0.25}
+  babble_left_eye_brow_4: {left_brow_inner: -0.006, left_brow_outer: 0.01, left_lower_eyelid: -0.4}
+  babble_eyes_1: {right_eye_yaw: 0.35, left_eye_yaw: 0.35}
+  babble_eyes_2: {right_eye_yaw: -0.35, left_eye_yaw: -0.35}
   babble_mouth_1: {jaw: 0.2}
   babble_mouth_2: {right_mouth_corner_raise: 0.01, left_mouth_corner_raise: 0.01, right_cheek: 0.008, left_cheek: 0.008}
   babble_mouth_3: {right_mouth_corner_raise: -0.01, left_mouth_corner_raise: -0.01, lower_lip: -0.01}
@@ -163,14 +227,27 @@ blended:
       - {at: [0.360, -0.040], joints: {torso_pitch: 0.4303, right_shoulder_pitch: 1.1140, right_shoulder_roll: -0.0734, right_shoulder_yaw: 0.8042, right_elbow: 0.5825, right_wrist_roll: 0.9470, right_wrist_pitch: 1.0607}}
 
 babbling:
-  right_arm: [babble_right_arm_1, babble_right_arm_2, babble_right_arm_3, babble_right_arm_4]
-  left_arm: [babble_left_arm_1, babble_left_arm_2, babble_left_arm_3, babble_left_arm_4]
-  torso: [babble_torso_1, babble_torso_2, babble_torso_3, babble_torso_4]
+  right_arm: [babble_right_arm_1, babble_right_arm_2, babble_right_arm_3, babble_right_arm_4, babble_right_arm_5,
+              babble_right_arm_6, babble_right_arm_7, babble_right_arm_8, babble_right_arm_9, babble_right_arm_10,
+              babble_right_arm_11, babble_right_arm_12, babble_right_arm_13, babble_right_arm_14, babble_right_arm_15]
+  left_arm: [babble_left_arm_1, babble_left_arm_2, babble_left_arm_3, babble_left_arm_4, babble_left_arm_5,
+             babble_left_arm_6, babble_left_arm_7, babble_left_arm_8, babble_left_arm_9, babble_left_arm_10,
+             babble_left_arm_11, babble_left_arm_12, babble_left_arm_13, babble_left_arm_14, babble_left_arm_15]
+  torso: [babble_torso_1, babble_torso_2, babble_torso_3, babble_torso_4, babble_torso_5, babble_torso_6, babble_torso_7,
+          babble_torso_8, babble_torso_9]
   head: [babble_head_1, babble_head_2, babble_head_3, babble_head_4]
-  brows: [babble_brows_1, babble_brows_2, babble_brows_3]
-  eyes: [babble_eyes_1, babble_eyes_2, babble_eyes_3]
+  right_eye_brow: [babble_right_eye_brow_1, babble_right_eye_brow_2, babble_right_eye_brow_3, babble_right_eye_brow_4]
+  left_eye_brow: [babble_left_eye_brow_1, babble_left_eye_brow_2, babble_left_eye_brow_3, babble_left_eye_brow_4]
+  eyes: [babble_eyes_1, babble_eyes_2]
   mouth: [babble_mouth_1, babble_mouth_2, babble_mouth_3, babble_mouth_4]
   ears: [babble_ears_1, babble_ears_2]
+
+held_out:
+  right_arm: [check_right_arm_1, check_right_arm_2, check_right_arm_3, check_right_arm_4, check_right_arm_5,
+              check_right_arm_6]
+  left_arm: [check_left_arm_1, check_left_arm_2, check_left_arm_3, check_left_arm_4, check_left_arm_5,
+             check_left_arm_6]
+  torso: [check_torso_1, check_torso_2, check_torso_3, check_torso_4]
 
 movements:
   push:
@@ -226,7 +303,10 @@ movements:
   wiggle_left_arm: {zone: left_arm, doc: Wiggle the left arm., path: [wiggle_left_arm_a, wiggle_left_arm_b, wiggle_left_arm_a, rest]}
   wiggle_torso: {zone: torso, doc: Wiggle the torso., path: [wiggle_torso_a, wiggle_torso_b, wiggle_torso_a, rest]}
   wiggle_head: {zone: head, doc: Wiggle the head., path: [wiggle_head_a, wiggle_head_b, wiggle_head_a, rest]}
-  wiggle_brows: {zone: brows, doc: Wiggle the brows., path: [wiggle_brows_a, wiggle_brows_b, wiggle_brows_a, rest]}
-  wiggle_eyes: {zone: eyes, doc: Wiggle the eyes and lids., path: [wiggle_eyes_a, wiggle_eyes_b, wiggle_eyes_a, rest]}
+  wiggle_right_eye_brow: {zone: right_eye_brow, doc: Wiggle the right eye's lids and brow.,
+                          path: [wiggle_right_eye_brow_a, wiggle_right_eye_brow_b, wiggle_right_eye_brow_a, rest]}
+  wiggle_left_eye_brow: {zone: left_eye_brow, doc: Wiggle the left eye's lids and brow.,
+                         path: [wiggle_left_eye_brow_a, wiggle_left_eye_brow_b, wiggle_left_eye_brow_a, rest]}
+  wiggle_eyes: {zone: eyes, doc: Wiggle the eyes., path: [wiggle_eyes_a, wiggle_eyes_b, wiggle_eyes_a, rest]}
   wiggle_mouth: {zone: mouth, doc: Wiggle the mouth., path: [wiggle_mouth_a, wiggle_mouth_b, wiggle_mouth_a, rest]}
   wiggle_ears: {zone: ears, doc: Wiggle the ears., path: [wiggle_ears_a, wiggle_ears_b, wiggle_ears_a, rest]}

@@ -156,7 +156,7 @@ class PoseGraphReader {
     PoseGraph g;
     g.dof_ = model_.dof();
     if (!root.IsMap()) r_.stop(root, "a pose graph file must be a mapping with poses and movements");
-    check_keys(root, {"robot", "rest", "poses", "blended", "babbling", "movements"}, "the pose graph");
+    check_keys(root, {"robot", "rest", "poses", "blended", "babbling", "held_out", "movements"}, "the pose graph");
     const YAML::Node poses = root["poses"];
     if (!poses || !poses.IsMap() || poses.size() == 0) {
       r_.stop(root, "the pose graph needs a 'poses' mapping with at least one pose");
@@ -185,7 +185,8 @@ class PoseGraphReader {
       }
     }
     g.rest_ = *g.find_pose(rest_name_);
-    if (const YAML::Node babbling = root["babbling"]) read_babbling(babbling, g);
+    if (const YAML::Node babbling = root["babbling"]) read_zone_poses(babbling, "babbling", g.babbling_, g);
+    if (const YAML::Node held_out = root["held_out"]) read_zone_poses(held_out, "held_out", g.held_out_, g);
     const YAML::Node movements = root["movements"];
     if (!movements || !movements.IsMap() || movements.size() == 0) {
       r_.problem(root, "the pose graph needs a 'movements' mapping with at least one movement");
@@ -405,24 +406,35 @@ class PoseGraphReader {
     }
   }
 
-  void read_babbling(const YAML::Node& node, PoseGraph& g) {
+  // `babbling` or `held_out`: ZONE: [POSE, ...] of fixed poses.
+  void read_zone_poses(const YAML::Node& node, const std::string& key,
+                       std::map<std::string, std::vector<std::size_t>, std::less<>>& into, PoseGraph& g) {
     if (!node.IsMap()) {
-      r_.problem(node, "'babbling' must be a mapping from zones to lists of poses");
+      r_.problem(node, "'" + key + "' must be a mapping from zones to lists of poses");
       return;
     }
+    const std::string what = key == "babbling" ? "babbling" : "held-out";
     for (const auto& kv : node) {
       const std::string zone = kv.first.Scalar();
       if (!kv.second.IsSequence() || kv.second.size() == 0) {
-        r_.problem(kv.second, "babbling zone '" + zone + "' needs a list of poses");
+        r_.problem(kv.second, what + " zone '" + zone + "' needs a list of poses");
         continue;
       }
-      auto& list = g.babbling_[zone];
+      auto& list = into[zone];
       for (const auto& item : kv.second) {
-        const auto p = named_pose(item, "a babbling pose", g);
+        const auto p = named_pose(item, "a " + what + " pose", g);
         if (!p) continue;
         if (g.poses_[*p].blended()) {
-          r_.problem(item, "babbling pose '" + g.poses_[*p].name + "' must be a fixed pose");
+          r_.problem(item, what + " pose '" + g.poses_[*p].name + "' must be a fixed pose");
           continue;
+        }
+        if (key == "held_out") {
+          const auto& basis = g.babbling_[zone];
+          if (std::find(basis.begin(), basis.end(), *p) != basis.end()) {
+            r_.problem(item, "held-out pose '" + g.poses_[*p].name + "' is in zone '" + zone +
+                                 "''s babbling basis set: a map cannot be checked on a pose it was fitted to");
+            continue;
+          }
         }
         g.poses_[*p].zone = zone;
         list.push_back(*p);

@@ -60,9 +60,10 @@ TEST(MotorVirtualWorld, PlaysTheRepertoireAndPressesTheBlueButtonThroughTheGuard
 
   std::vector<std::string> finished;
   for (const auto& e : of_type(events, "movement_finished")) finished.push_back(e.payload["movement"]);
-  EXPECT_THAT(finished, ::testing::ElementsAre("wave", "point", "reach", "nod", "shrug", "wiggle_right_arm",
-                                               "wiggle_left_arm", "wiggle_torso", "wiggle_head", "wiggle_brows",
-                                               "wiggle_eyes", "wiggle_mouth", "wiggle_ears", "push", "push"));
+  EXPECT_THAT(finished,
+              ::testing::ElementsAre("wave", "point", "reach", "nod", "shrug", "wiggle_right_arm", "wiggle_left_arm",
+                                     "wiggle_torso", "wiggle_head", "wiggle_right_eye_brow", "wiggle_left_eye_brow",
+                                     "wiggle_mouth", "wiggle_ears", "push", "push"));
   EXPECT_EQ(of_type(events, "repertoire_played").size(), 1u);
 
   // Red (the lock, on at the start) is pushed off first, then blue turns on.

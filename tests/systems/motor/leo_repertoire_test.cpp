@@ -134,7 +134,8 @@ double horizontal_distance(const Eigen::Vector3d& p, double x, double y) { retur
 TEST(LeoRepertoire, HasEveryMovementAndBabblingZone) {
   const PoseGraph& g = *leo().graph;
   std::vector<std::string> expected{"push", "point", "wave", "reach", "nod", "shrug"};
-  const std::vector<std::string> zones{"right_arm", "left_arm", "torso", "head", "brows", "eyes", "mouth", "ears"};
+  const std::vector<std::string> zones{"right_arm",     "left_arm", "torso", "head", "right_eye_brow",
+                                       "left_eye_brow", "eyes",     "mouth", "ears"};
   for (const auto& zone : zones) expected.push_back("wiggle_" + zone);
   for (const auto& name : expected) {
     ASSERT_TRUE(g.find_movement(name).has_value()) << name;
@@ -181,10 +182,10 @@ TEST(LeoRepertoire, EveryMovementPlaysFromRestThroughTheGuard) {
 }
 
 // Goes to every basis pose of the zones and holds it, each from rest, through the guard.
-void expect_babbling_safe(const std::vector<std::string>& zones) {
+void expect_babbling_safe(const std::vector<std::string>& zones, bool held_out = false) {
   const PoseGraph& g = *leo().graph;
   for (const auto& zone : zones) {
-    for (const std::size_t pose : g.babbling().at(zone)) {
+    for (const std::size_t pose : (held_out ? g.held_out() : g.babbling()).at(zone)) {
       SCOPED_TRACE(g.poses()[pose].name);
       guard::CollisionGuard guard = table_guard();
       PlayRequest r;
@@ -199,10 +200,21 @@ void expect_babbling_safe(const std::vector<std::string>& zones) {
 }
 
 TEST(LeoRepertoire, BabblingPosesAreReachedAndHeldThroughTheGuard) {
-  expect_babbling_safe({"right_arm", "left_arm", "head", "brows", "eyes", "mouth", "ears"});
+  expect_babbling_safe({"right_arm", "left_arm", "head", "right_eye_brow", "left_eye_brow", "eyes", "mouth", "ears"});
 }
 
 TEST(LeoRepertoire, TorsoBabblingPosesAreReachedAndHeldThroughTheGuard) { expect_babbling_safe({"torso"}); }
+
+TEST(LeoRepertoire, HeldOutPosesAreReachedAndHeldThroughTheGuard) {
+  const PoseGraph& g = *leo().graph;
+  for (const std::string zone : {"right_arm", "left_arm", "torso"}) {
+    ASSERT_TRUE(g.held_out().count(zone)) << zone;
+    EXPECT_GE(g.held_out().at(zone).size(), 4u) << zone;
+  }
+  EXPECT_EQ(g.babbling().at("right_arm").size(), 15u) << "the thesis's 15 arm poses";
+  EXPECT_EQ(g.babbling().at("torso").size(), 9u) << "and 9 torso poses";
+  expect_babbling_safe({"right_arm", "left_arm", "torso"}, true);
+}
 
 TEST(LeoRepertoire, PushPressesEachButton) {
   for (const auto& b : kButtons) {

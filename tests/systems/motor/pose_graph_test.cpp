@@ -47,6 +47,8 @@ blended:
       - {at: [1], joints: {elbow: 1.2}}
 babbling:
   arm: [up, forward]
+held_out:
+  arm: [up_open]
 movements:
   lift:
     zone: arm
@@ -142,6 +144,8 @@ TEST(PoseGraph, ReadsPosesMovementsAndBabbling) {
   ASSERT_EQ(g.babbling().size(), 1u);
   EXPECT_THAT(g.babbling().at("arm"), ElementsAre(pose(g, "up"), pose(g, "forward")));
   EXPECT_EQ(g.poses()[pose(g, "up")].zone, "arm");
+  ASSERT_EQ(g.held_out().size(), 1u);
+  EXPECT_THAT(g.held_out().at("arm"), ElementsAre(pose(g, "up_open")));
   EXPECT_EQ(g.poses()[pose(g, "home")].zone, "");
   EXPECT_TRUE(g.poses()[pose(g, "aim")].blended());
   EXPECT_FALSE(g.poses()[pose(g, "up")].blended());
@@ -460,6 +464,11 @@ TEST(PoseGraphErrors, BabblingPosesMustBeKnownAndFixed) {
   expect_error(head + "babbling:\n  arm: [rest, rst2]\n" + tail, "rst2", {"unknown pose 'rst2'"});
   expect_error(head + "babbling:\n  arm: [b]\n" + tail, "b]", {"babbling pose 'b' must be a fixed pose"});
   expect_error(head + "babbling:\n  arm: []\n" + tail, "[]", {"babbling zone 'arm' needs a list of poses"});
+  expect_error(head + "babbling:\n  arm: [rest]\nheld_out:\n  arm: [b]\n" + tail, "b]",
+               {"held-out pose 'b' must be a fixed pose"});
+  expect_error(head + "babbling:\n  arm: [rest]\nheld_out:\n  arm: [rest]\n" + tail, "rest]\n" + tail,
+               {"held-out pose 'rest' is in zone 'arm''s babbling basis set: a map cannot be checked on a pose it "
+                "was fitted to"});
 }
 
 }  // namespace

@@ -89,6 +89,10 @@ class PoseGraph {
   [[nodiscard]] const std::map<std::string, std::vector<std::size_t>, std::less<>>& babbling() const noexcept {
     return babbling_;
   }
+  // Poses of each zone babbling never uses, to check a learned body map on.
+  [[nodiscard]] const std::map<std::string, std::vector<std::size_t>, std::less<>>& held_out() const noexcept {
+    return held_out_;
+  }
 
   // Pose view and movement view (see the header comment); ascending indices.
   [[nodiscard]] const std::vector<std::size_t>& pose_successors(std::size_t pose) const;
@@ -110,6 +114,7 @@ class PoseGraph {
   std::vector<Movement> movements_;
   std::size_t rest_ = 0;
   std::map<std::string, std::vector<std::size_t>, std::less<>> babbling_;
+  std::map<std::string, std::vector<std::size_t>, std::less<>> held_out_;
   std::vector<std::vector<std::size_t>> pose_successors_;
   std::vector<std::vector<std::size_t>> movement_successors_;
   std::vector<std::vector<std::size_t>> movements_through_;
