@@ -289,6 +289,7 @@ void Performer::begin_step(double t) {
       break;
     case StepKind::Imitate:
       imitating_ = true;
+      last_shown_.clear();
       imitate_delay_ = step.delay;
       distraction_rate_ = step.distraction_rate;
       distraction_start_ = distraction_end_ = -1;
@@ -326,7 +327,21 @@ void Performer::imitate(double t) {
         lo = std::min(lo, q[static_cast<Eigen::Index>(links_[l].first)]);
         hi = std::max(hi, q[static_cast<Eigen::Index>(links_[l].first)]);
       }
-      if (hi - lo > options_.show_threshold) shown.push_back(zone);
+      if (hi - lo > options_.show_threshold) {
+        shown.push_back(zone);
+        last_shown_[zone] = seen_at;
+      }
+    }
+    // The person follows the zones of the robot's latest movement: those seen moving within
+    // show_window of the last time anything moved. So a zone that stops a little before
+    // the others is still followed, and while the robot holds a pose (a babbled pose is
+    // held for seconds) its zones stay followed; a zone is dropped once the robot has gone
+    // on moving others for show_window.
+    double latest = -std::numeric_limits<double>::infinity();
+    for (const auto& [zone, when] : last_shown_) latest = std::max(latest, when);
+    shown.clear();
+    for (const auto& [zone, when] : last_shown_) {
+      if (when >= latest - options_.show_window) shown.push_back(zone);
     }
     for (std::size_t l = 0; l < links_.size(); ++l) {
       const ImitationLink& link = options_.imitation[l];

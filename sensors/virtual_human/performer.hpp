@@ -133,6 +133,8 @@ class Performer {
   double imitate_delay_ = 0.4;
   double distraction_rate_ = 0.0;
   std::deque<std::pair<double, Eigen::VectorXd>> robot_history_;
+  // Per zone, when (in the person's delayed view) the robot was last seen moving it.
+  std::map<std::string, double, std::less<>> last_shown_;
   std::vector<std::pair<std::size_t, std::size_t>> links_;  // (robot joint index, body channel) per link
   std::vector<double> velocity_;                            // of the body's channels, for the person's smooth tracking
   double distraction_start_ = -1, distraction_end_ = -1;

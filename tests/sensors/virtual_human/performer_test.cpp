@@ -479,6 +479,35 @@ TEST(Performer, DistractionsMoveAZoneTheRobotDoesNotMove) {
   EXPECT_GT(moved, 2.0) << "degrees: a distraction is a visible movement";
 }
 
+// Motor babbling: the robot moves its left arm to a pose and holds it for seconds, then
+// moves its right arm. The person holds the imitated left-arm pose through the whole
+// hold, and drops the left arm once the robot shows the right one.
+TEST(Performer, AHeldPoseStaysImitatedUntilTheRobotMovesAnotherZone) {
+  const Body body{BodyProportions{}};
+  Performer p(body, scenario("steps:\n  - imitate: 20\n    delay: 0.4\n    distraction_rate: 0\n"), imitation_options(),
+              buttons(), kRobotJoints, 9);
+  const auto robot = [](double t) {
+    Eigen::VectorXd q(4);
+    const double left = t < 1.0 ? 0.3 : (t < 2.0 ? 0.3 + 0.5 * (t - 1.0) : 0.8);  // to 0.8 rad, then held
+    const double right = t < 10.0 ? 0.2 : std::min(0.2 + 0.5 * (t - 10.0), 0.7);
+    q << right, 1.0, left, 0.0;
+    return q;
+  };
+  const Recording run = play(p, 14.0, robot);
+  const std::size_t left = *body.channel("left_shoulder.Xrotation");
+  for (const auto& s : run.samples) {
+    if (s.t > 5.0 && s.t < 10.0) {
+      ASSERT_EQ(s.truth.imitated_zones, std::vector<std::string>{"left_arm"}) << "t = " << s.t;
+      EXPECT_NEAR(s.values[left], -kDeg * 0.8, 1.0) << "t = " << s.t << ": the held pose, imitated";
+    }
+    if (s.t > 12.0) {
+      ASSERT_EQ(s.truth.imitated_zones, std::vector<std::string>{"right_arm"}) << "t = " << s.t;
+    }
+  }
+  EXPECT_NEAR(run.samples.back().values[left], run.samples.front().values[left], 1.0)
+      << "the left arm goes back to rest once the robot shows the right arm";
+}
+
 TEST(Performer, WithoutRobotDataThePersonStaysStill) {
   const Body body{BodyProportions{}};
   for (const bool knows_the_robot : {false, true}) {
