@@ -461,4 +461,20 @@ std::vector<std::string> check_params(const TypeInfo& type, const ComponentConfi
   return problems;
 }
 
+void override_param(ComponentConfig& component, const std::string& key, nlohmann::json value) {
+  RawParam p;
+  p.key = key;
+  p.is_scalar = !value.is_array() && !value.is_object();
+  if (value.is_string()) {
+    p.scalar_text = value.get<std::string>();
+    p.is_quoted = true;
+  } else if (p.is_scalar) {
+    p.scalar_text = value.dump();
+  }
+  p.value = std::move(value);
+  p.key_at = p.value_at = component.where;
+  std::erase_if(component.params, [&](const RawParam& old) { return old.key == key; });
+  component.params.push_back(std::move(p));
+}
+
 }  // namespace selfsim

@@ -230,3 +230,29 @@ TEST(Params, DefaultsFilledAndPathsResolved) {
   EXPECT_THAT(problems[0], HasSubstr("is 'medium', but must be one of fast|slow"));
   EXPECT_THAT(problems[1], HasSubstr("needs parameter 'n'"));
 }
+
+TEST(Params, AnOverriddenParameterIsCheckedAsIfTheConfigHadWrittenIt) {
+  TypeInfo type{
+      "sensor.t",
+      "",
+      std::nullopt,
+      {ParamSpec::Path("file", "data/x.csv", ""), ParamSpec::String("mode", "fast", "").one_of({"fast", "slow"}),
+       ParamSpec::Int("n", 0, "").required(), ParamSpec::StringList("zones", {}, "")},
+      nullptr};
+  ComponentConfig c = parse_component("{type: sensor.t, params: {n: 4, mode: slow}}", "inline");
+  override_param(c, "n", 7);
+  override_param(c, "file", "other.csv");
+  override_param(c, "zones", nlohmann::json::array({"torso"}));
+  Params params;
+  auto problems = check_params(type, c, "/base", params);
+  ASSERT_TRUE(problems.empty()) << problems[0];
+  EXPECT_EQ(params.get_int("n"), 7) << "replaced, not added";
+  EXPECT_EQ(params.get_string("mode"), "slow") << "the others as written";
+  EXPECT_EQ(params.get_string("file"), "/base/other.csv");
+  EXPECT_EQ(params.get_string_list("zones"), std::vector<std::string>{"torso"});
+  override_param(c, "mode", "medium");
+  Params wrong;
+  problems = check_params(type, c, "/base", wrong);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_THAT(problems[0], HasSubstr("is 'medium', but must be one of fast|slow"));
+}

@@ -87,6 +87,11 @@ class ValidationError : public Error {
 // One component entry (a YAML flow map, as the control interface's `add` takes it).
 [[nodiscard]] ComponentConfig parse_component(const std::string& text, const std::string& origin);
 
+// Sets a parameter of `component` as if its config had written `value` there (replacing
+// any it had), for commands and benchmarks that run a config with changes; it is checked
+// like any other when the run starts.
+void override_param(ComponentConfig& component, const std::string& key, nlohmann::json value);
+
 // Checks a component's parameters against its type's schema and fills in defaults. Each
 // problem is a sentence starting with file:line:column; none means `params` is complete.
 [[nodiscard]] std::vector<std::string> check_params(const TypeInfo& type, const ComponentConfig& component,
