@@ -36,7 +36,24 @@ double RbfResidualMapper::do_fit(const ZoneLayout& layout, const Poses& poses, c
     residual.col(i) -= prior;
   }
 
-  // The residual's model is a Gaussian process whose covariance is the kernel plus a
+  // First the default mapping's error along each joint's own channel: a least-squares line
+  // per joint (the suit's offset and gain there, as linear fits them; the mean offset when
+  // the channel never moved), so that a few poses already calibrate each channel. The
+  // Gaussian process below learns what remains: bends, cross-talk.
+  const Eigen::Index joints = defaults.joints();
+  Eigen::VectorXd slopes = Eigen::VectorXd::Zero(joints), intercepts(joints);
+  for (Eigen::Index j = 0; j < joints; ++j) {
+    const Eigen::VectorXd channel = x.row(defaults.channel_of(j)).transpose();
+    const double mean_x = channel.mean(), mean_r = residual.row(j).mean();
+    const double variance = (channel.array() - mean_x).square().sum();
+    if (n > 1 && variance > 1e-12 * (1.0 + mean_x * mean_x) * static_cast<double>(n)) {
+      slopes[j] = ((channel.array() - mean_x) * (residual.row(j).transpose().array() - mean_r)).sum() / variance;
+    }
+    intercepts[j] = mean_r - slopes[j] * mean_x;
+    residual.row(j) -= (slopes[j] * channel.array() + intercepts[j]).matrix().transpose();
+  }
+
+  // The rest of the residual's model is a Gaussian process whose covariance is the kernel plus a
   // linear tail with a prior (weight `tail`, relative to the kernel): k(x, x') + s p(x)^T
   // p(x'), p(x) = [x; 1]. A tail of 0 leaves far poses at D; a large one lets the fit
   // correct D linearly everywhere, as rbf's tail does. Its weight is chosen, with the width
@@ -111,6 +128,10 @@ double RbfResidualMapper::do_fit(const ZoneLayout& layout, const Poses& poses, c
   centres_ = x;
   weights_ = solution.transpose();
   affine_ = (tail_scale(detail::kernel_matrix(phi, x), tail) * tail_basis.transpose() * solution).transpose();
+  for (Eigen::Index j = 0; j < joints; ++j) {
+    affine_(j, defaults.channel_of(j)) += slopes[j];
+    affine_(j, x.rows()) += intercepts[j];
+  }
   return resolved.width;
 }
 

@@ -105,17 +105,22 @@ TEST(ZoneMapper, ResidualRbfIsItsAffineCorrectionOfTheDefaultMappingFarFromEvery
   EXPECT_GT((mapped - expected).norm(), 1e-3);
 }
 
-TEST(ZoneMapper, ResidualRbfWithoutATailIsTheDefaultMappingFarAway) {
-  // Fitted to one pose there is nothing to leave out: no tail, only the pose's kernel term.
+TEST(ZoneMapper, ResidualRbfFromOnePoseIsTheDefaultMappingWithItsOffsetFarAway) {
+  // Fitted to one pose there is nothing to leave out: no tail, and no slope to fit along a
+  // channel, only the default mapping's error there as an offset and the pose's kernel term.
   const SyntheticSuit suit(6, SuitOptions{});
   std::mt19937_64 babbling(11);
   RbfResidualMapper residual;
-  residual.fit(suit.layout(), suit.babble(1, babbling));
+  const auto pose = suit.babble(1, babbling);
+  residual.fit(suit.layout(), pose);
   const DefaultMapping prior(suit.layout());
-  Eigen::VectorXd far = Eigen::VectorXd::Constant(6, 1e4), mapped(6), expected(6);
+  Eigen::VectorXd at_pose(6), far = Eigen::VectorXd::Constant(6, 1e4), mapped(6), expected(6);
+  prior.apply(pose[0].reading, at_pose);
+  EXPECT_EQ(residual.affine().leftCols(6), Eigen::MatrixXd::Zero(6, 6));
+  EXPECT_TRUE(residual.affine().col(6).isApprox(pose[0].joints - at_pose, 1e-12));
   residual.map(far, mapped);
   prior.apply(far, expected);
-  EXPECT_EQ(mapped, expected);  // one pose: no tail, and the Gaussian is 0 this far
+  EXPECT_TRUE(mapped.isApprox(expected + residual.affine().col(6), 1e-12));  // the Gaussian is 0 this far
 }
 
 TEST(ZoneMapper, OneBabbledPoseIsEnoughForTheResidualRbf) {

@@ -1,9 +1,11 @@
 // RbfResidualMapper, the thesis's body map: the zone's default one-to-one mapping D plus
 // radial basis functions that learn its error at the babbled poses,
-// y(x) = D(x) + A [x; 1] + sum_i w_i phi(|x - x_i|). The affine correction A has a prior
-// (it is a Gaussian process with a linear part, not an interpolant with a free tail), so
-// it can be fitted to any number of poses (one will do), and with few poses or a prior
-// that says so it stays near D far from them. The prior's weight (0 to 10 times the
+// y(x) = D(x) + A [x; 1] + sum_i w_i phi(|x - x_i|). A holds first each joint's
+// least-squares line along its own channel (the suit's offset and gain there; the mean
+// offset for one pose), then the rest of the error: a Gaussian process with a linear part
+// that has a prior (not an interpolant with a free tail), so it can be fitted to any
+// number of poses (one will do), and with few poses or a prior that says so it stays near
+// the corrected D far from them. The prior's weight (0 to 10 times the
 // kernel's) and, for a kernel width of 0, the width are chosen by the fit's leave-one-out
 // error over the babbled poses.
 #pragma once
