@@ -1,1 +1,1 @@
-selfsim_add_plugin(mapping SOURCES mapper_component.cpp LINK selfsim::mapping)
+selfsim_add_plugin(mapping SOURCES mapper_component.cpp babbling_component.cpp LINK selfsim::mapping selfsim::motor)

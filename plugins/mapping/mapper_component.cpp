@@ -141,7 +141,10 @@ struct RbfResidualMapperComponent final : MapperComponent {
 
 }  // namespace
 
-SELFSIM_PLUGIN(mapping, "0.1.0") {
+void register_motor_babbling(selfsim::PluginRegistrar& registrar);  // babbling_component.cpp
+
+SELFSIM_PLUGIN(mapping, "0.2.0") {
+  register_motor_babbling(registrar);
   registrar.add<LinearMapperComponent>(
       "mapper.linear", "Body map, the baseline: each robot joint an affine function of its suit channel");
   registrar.add<RbfMapperComponent>("mapper.rbf",

@@ -13,8 +13,6 @@
 
 namespace selfsim::cli {
 
-int print_problems(const std::exception& e);  // run_command.cpp
-
 namespace {
 
 namespace fs = std::filesystem;

@@ -18,8 +18,6 @@
 
 namespace selfsim::cli {
 
-int print_problems(const std::exception& e);  // run_command.cpp
-
 namespace {
 
 namespace ps = selfsim::perception_system;

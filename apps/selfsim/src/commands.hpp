@@ -14,6 +14,10 @@ void add_guard_command(CLI::App& app);
 void add_bvh_command(CLI::App& app);
 void add_motor_server_command(CLI::App& app);
 void add_camera_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+
+// Prints an error (every problem of a ValidationError, one a line) to stderr; returns 1.
+int print_problems(const std::exception& e);
 
 // Thrown by a subcommand to end the program with a status after printing its own message.
 struct Exit {

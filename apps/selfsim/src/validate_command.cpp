@@ -6,8 +6,6 @@
 
 namespace selfsim::cli {
 
-int print_problems(const std::exception& e);
-
 void add_validate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "validate", "Check a configuration without running it: plugins load, types exist, parameters fit, wiring");
