@@ -143,10 +143,12 @@ struct RbfResidualMapperComponent final : MapperComponent {
 
 void register_motor_babbling(selfsim::PluginRegistrar& registrar);  // babbling_component.cpp
 void register_imitation(selfsim::PluginRegistrar& registrar);       // imitation_component.cpp
+void register_retarget(selfsim::PluginRegistrar& registrar);        // retarget_component.cpp
 
 SELFSIM_PLUGIN(mapping, "0.2.0") {
   register_motor_babbling(registrar);
   register_imitation(registrar);
+  register_retarget(registrar);
   registrar.add<LinearMapperComponent>(
       "mapper.linear", "Body map, the baseline: each robot joint an affine function of its suit channel");
   registrar.add<RbfMapperComponent>("mapper.rbf",

@@ -12,30 +12,16 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
 #include <string>
+#include "run_cli.hpp"
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status;
-  std::string out, err;
-};
-
-Output run_cli(const std::string& args, const fs::path& err_file) {
-  const std::string command = std::string(SELFSIM_CLI) + " " + args + " 2>" + err_file.string();
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string text;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text, err};
-}
+using selfsim::cli_test::run_cli;
 
 fs::path scratch(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("selfsim_calibrate_" + name + "_" + std::to_string(::getpid()));
@@ -48,10 +34,10 @@ const std::string kConfig = std::string(SELFSIM_SOURCE_DIR) + "/configs/calibrat
 
 TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
   const fs::path dir = scratch("torso");
-  const Output r =
+  const auto r =
       run_cli("calibrate " + kConfig + " --zone torso --json --out " + (dir / "torso.yaml").string(), dir / "err.txt");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.text << r.err;
+  const auto j = nlohmann::json::parse(r.text);
   EXPECT_EQ(j["zone"], "torso");
   EXPECT_EQ(j["mapper"], "rbf_residual");
   EXPECT_EQ(j["poses"], 9) << "the torso's basis set: " << r.err;
@@ -60,8 +46,8 @@ TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
     ASSERT_TRUE(j[key].is_number()) << key;
     EXPECT_GT(j[key].get<double>(), 0.0) << key << ": a suit with noise is never exact";
   }
-  EXPECT_LE(j["rms_deg"].get<double>(), 3.0) << r.out;
-  EXPECT_LT(j["rms_deg"].get<double>(), j["linear_rms_deg"].get<double>()) << r.out;
+  EXPECT_LE(j["rms_deg"].get<double>(), 3.0) << r.text;
+  EXPECT_LT(j["rms_deg"].get<double>(), j["linear_rms_deg"].get<double>()) << r.text;
   EXPECT_LT(j["simulated_s"].get<double>(), 180.0) << "a few simulated minutes";
   EXPECT_THAT(r.err, HasSubstr("9/14")) << "the progress line";
   std::ifstream saved(dir / "torso.yaml");
@@ -75,32 +61,32 @@ TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
 // the fingertip on poses it never babbled, in a couple of simulated minutes.
 TEST(CalibrateCommand, TheRightArmFromFifteenPosesIsWithinThreeDegreesAndTwoCentimetres) {
   const fs::path dir = scratch("arm");
-  const Output r = run_cli("calibrate " + kConfig + " --zone right_arm --json --out " + (dir / "arm.yaml").string(),
-                           dir / "err.txt");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto r = run_cli("calibrate " + kConfig + " --zone right_arm --json --out " + (dir / "arm.yaml").string(),
+                         dir / "err.txt");
+  ASSERT_EQ(r.status, 0) << r.text << r.err;
+  const auto j = nlohmann::json::parse(r.text);
   EXPECT_EQ(j["poses"], 15);
   EXPECT_EQ(j["held_out"], 6);
-  EXPECT_LE(j["rms_deg"].get<double>(), 3.0) << r.out;
-  EXPECT_LE(j["ee_cm"].get<double>(), 2.0) << r.out;
-  EXPECT_LT(j["rms_deg"].get<double>(), j["linear_rms_deg"].get<double>()) << r.out;
+  EXPECT_LE(j["rms_deg"].get<double>(), 3.0) << r.text;
+  EXPECT_LE(j["ee_cm"].get<double>(), 2.0) << r.text;
+  EXPECT_LT(j["rms_deg"].get<double>(), j["linear_rms_deg"].get<double>()) << r.text;
   EXPECT_LT(j["simulated_s"].get<double>(), 300.0) << "a few simulated minutes";
   // Fewer poses: the same command babbles a random subset of the basis set.
-  const Output few =
+  const auto few =
       run_cli("calibrate " + kConfig + " --zone right_arm --poses 5 --json --out " + (dir / "arm5.yaml").string(),
               dir / "err5.txt");
-  ASSERT_EQ(few.status, 0) << few.out << few.err;
-  EXPECT_EQ(nlohmann::json::parse(few.out)["poses"], 5);
+  ASSERT_EQ(few.status, 0) << few.text << few.err;
+  EXPECT_EQ(nlohmann::json::parse(few.text)["poses"], 5);
 }
 
 TEST(CalibrateCommand, AZoneTheRobotLacksAndAConfigWithoutBabblingAreRefused) {
   const fs::path dir = scratch("bad");
-  const Output nose = run_cli("calibrate " + kConfig + " --zone nose", dir / "err.txt");
+  const auto nose = run_cli("calibrate " + kConfig + " --zone nose", dir / "err.txt");
   EXPECT_EQ(nose.status, 1);
   EXPECT_THAT(nose.err, HasSubstr("no zone 'nose'"));
   EXPECT_THAT(nose.err, HasSubstr("right_arm"));
-  const Output plain = run_cli("calibrate " + std::string(SELFSIM_SOURCE_DIR) + "/configs/human_demo.yaml --zone torso",
-                               dir / "err2.txt");
+  const auto plain = run_cli("calibrate " + std::string(SELFSIM_SOURCE_DIR) + "/configs/human_demo.yaml --zone torso",
+                             dir / "err2.txt");
   EXPECT_EQ(plain.status, 1);
   EXPECT_THAT(plain.err, HasSubstr("has no actions.motor_babbling component"));
 }

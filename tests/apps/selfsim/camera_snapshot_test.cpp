@@ -15,26 +15,14 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "run_cli.hpp"
+
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status;
-  std::string text;  // stdout and stderr together
-};
-
-Output run_cli(const std::string& args) {
-  const std::string command = std::string(SELFSIM_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string text;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-}
+using selfsim::cli_test::run_cli;
 
 fs::path scratch(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("selfsim_cli_" + name + "_" + std::to_string(::getpid()));
@@ -85,12 +73,12 @@ double hue_of(const cv::Vec3b& bgr) {
 TEST(CameraSnapshot, EachDetectionIsDrawnInTheColourOfWhatWasDetected) {
   const fs::path dir = scratch("snapshot_colours");
   const fs::path config = yellow_and_red_config(dir);
-  const Output drawn = run_cli("camera snapshot " + config.string() + " " + (dir / "drawn.png").string());
+  const auto drawn = run_cli("camera snapshot " + config.string() + " " + (dir / "drawn.png").string());
   ASSERT_EQ(drawn.status, 0) << drawn.text;
   EXPECT_THAT(drawn.text, HasSubstr("2 detections"));
   // The same frame without detections (no channel has them): what differs is the drawing.
-  const Output plain = run_cli("camera snapshot " + config.string() + " " + (dir / "plain.png").string() +
-                               " --detections no.detections");
+  const auto plain = run_cli("camera snapshot " + config.string() + " " + (dir / "plain.png").string() +
+                             " --detections no.detections");
   ASSERT_EQ(plain.status, 0) << plain.text;
   const cv::Mat with = cv::imread((dir / "drawn.png").string());
   const cv::Mat without = cv::imread((dir / "plain.png").string());

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include "run_cli.hpp"
+
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
@@ -23,14 +25,8 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string command = std::string(SELFSIM_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  auto r = selfsim::cli_test::run_cli(args);
+  return {r.status, std::move(r.text)};
 }
 
 std::string demo() { return std::string(SELFSIM_SOURCE_DIR) + "/configs/demo.yaml"; }
