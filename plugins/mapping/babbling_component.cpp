@@ -5,6 +5,7 @@
 // When a zone is done it fits the chosen mapper to its samples, saves the map as a mapping
 // file (for mapper.KIND components to load) and scores it and the linear baseline on the
 // held-out poses (`calibration_result`). Progress: `babbling_pose` events, one per step.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -112,9 +113,14 @@ class BabblingComponent final : public selfsim::Component {
     if (const auto state = state_.latest()) babbling_->observe_robot(tick.t(), state->positions);
     if (!finished_) group_->update(as::ActionTick{tick.index(), tick.dt(), nullptr});
     for (auto& event : babbling_->take_events()) {
-      const bool zone_done = event.type == "babbling_zone_finished";
+      // The next zone may already have started within the same update: find this one.
+      const std::string done = event.type == "babbling_zone_finished" ? event.payload.value("zone", "") : "";
       tick.emit(event.type, std::move(event.payload));
-      if (zone_done) fit_zone(tick, babbling_->results().back());
+      if (done.empty()) continue;
+      const auto& results = babbling_->results();
+      const auto it = std::find_if(results.rbegin(), results.rend(),
+                                   [&](const mapping::ZoneBabbling& r) { return r.zone.layout.zone == done; });
+      if (it != results.rend()) fit_zone(tick, *it);
     }
     if (babbling_->finished() && !finished_) {
       finished_ = true;
