@@ -124,7 +124,14 @@ SkeletonRoles SkeletonRoles::find(const mocap::BvhClip& clip) {
   const std::string who = "the BVH skeleton of " + clip.source();
   if (clip.joints().empty()) throw Error(who + " has no joints");
   SkeletonRoles r;
-  r.hips = 0;  // the root
+  r.hips = 0;  // the root, unless a joint is named for the hips (some tools root at the floor)
+  for (std::size_t j = 0; j < clip.joints().size(); ++j) {
+    if (has(tokens(clip.joints()[j].name), {"hips", "hip", "pelvis"}) &&
+        side_of(tokens(clip.joints()[j].name)) == Side::None) {
+      r.hips = j;
+      break;
+    }
+  }
   std::string problem;
   const auto left = find_arm(clip, Side::Left, problem);
   if (!left) throw Error(who + " cannot be retargeted: " + problem);
@@ -132,16 +139,23 @@ SkeletonRoles SkeletonRoles::find(const mocap::BvhClip& clip) {
   if (!right) throw Error(who + " cannot be retargeted: " + problem);
   r.left = *left;
   r.right = *right;
-  std::optional<std::size_t> neck, head;
+  std::optional<std::size_t> neck, head, left_thigh, right_thigh, left_hip_only, right_hip_only;
   for (std::size_t j = 0; j < clip.joints().size(); ++j) {
     const auto t = tokens(clip.joints()[j].name);
     if (!neck && has(t, {"neck"})) neck = j;
     if (!head && has(t, {"head"}) && !has(t, {"end", "top", "site", "nub"})) head = j;
     const Side s = side_of(t);
-    const bool hip = has(t, {"upleg", "thigh", "hip", "femur"}) || (has(t, {"up", "upper"}) && has(t, {"leg"}));
-    if (hip && s == Side::Left && !r.left_hip) r.left_hip = j;
-    if (hip && s == Side::Right && !r.right_hip) r.right_hip = j;
+    // The thigh's first joint; a joint only named "hip" (CMU's LHipJoint sits at the hips'
+    // centre) only when there is no thigh.
+    const bool thigh = has(t, {"upleg", "thigh", "femur"}) || (has(t, {"up", "upper"}) && has(t, {"leg"}));
+    const bool hip = has(t, {"hip"});
+    auto& side_thigh = s == Side::Left ? left_thigh : right_thigh;
+    auto& side_hip = s == Side::Left ? left_hip_only : right_hip_only;
+    if (s != Side::None && thigh && !side_thigh) side_thigh = j;
+    if (s != Side::None && hip && !thigh && !side_hip) side_hip = j;
   }
+  r.left_hip = left_thigh ? left_thigh : left_hip_only;
+  r.right_hip = right_thigh ? right_thigh : right_hip_only;
   if (!neck) {  // the spine's top: the nearest joint above both shoulders
     std::vector<std::size_t> above;
     for (auto p = clip.joints()[r.left.shoulder].parent; p; p = clip.joints()[*p].parent) above.push_back(*p);

@@ -242,6 +242,32 @@ TEST(Retargeter, FindsTheArmsInEveryNamingConvention) {
   }
 }
 
+// CMU's skeletons put an LHipJoint at the hips' centre above LeftUpLeg: the thigh turns the hips.
+TEST(Retargeter, TheThighNotAHipJointAtTheCentreGivesTheHipsLine) {
+  mocap::BvhClip clip;
+  using C = mocap::BvhChannel;
+  const std::vector<C> r3 = {C::Zrotation, C::Xrotation, C::Yrotation};
+  const auto hips = clip.add_joint("Hips", std::nullopt, Eigen::Vector3d::Zero(), r3);
+  for (const std::string side : {"Left", "Right"}) {
+    const double x = side == "Left" ? 1.0 : -1.0;
+    const auto joint = clip.add_joint(std::string(1, side[0]) + "HipJoint", hips, Eigen::Vector3d::Zero(), r3);
+    (void)clip.add_joint(side + "UpLeg", joint, Eigen::Vector3d(x * 9, -5, 0), r3);
+  }
+  const auto spine = clip.add_joint("Spine", hips, Eigen::Vector3d(0, 20, 0), r3);
+  (void)clip.add_joint("Neck", spine, Eigen::Vector3d(0, 25, 0), r3);
+  for (const std::string side : {"Left", "Right"}) {
+    const double x = side == "Left" ? 1.0 : -1.0;
+    const auto arm = clip.add_joint(side + "Arm", spine, Eigen::Vector3d(x * 18, 22, 0), r3);
+    const auto fore = clip.add_joint(side + "ForeArm", arm, Eigen::Vector3d(x * 28, 0, 0), r3);
+    (void)clip.add_joint(side + "Hand", fore, Eigen::Vector3d(x * 26, 0, 0), r3);
+  }
+  const auto roles = mapping::SkeletonRoles::find(clip);
+  ASSERT_TRUE(roles.left_hip && roles.right_hip);
+  EXPECT_EQ(clip.joints()[*roles.left_hip].name, "LeftUpLeg");
+  EXPECT_EQ(clip.joints()[*roles.right_hip].name, "RightUpLeg");
+  EXPECT_EQ(clip.joints()[roles.left.shoulder].name, "LeftArm");
+}
+
 TEST(Retargeter, LeosArmsPointWhereThePersonsDoInEveryConvention) {
   const auto ps = poses();
   const auto reference = retarget(clip_of(ps, y_up_cm()));
