@@ -32,7 +32,7 @@ using selfsim::ComponentArgs;
 using selfsim::Error;
 using selfsim::ParamSpec;
 
-// "mappings/{robot}_{zone}_{mapper}.yaml" with the placeholders filled.
+// `pattern` with every "{key}" replaced by `value` (out: "mappings/{robot}_{zone}_{mapper}.yaml").
 std::string fill(std::string pattern, const std::string& key, const std::string& value) {
   const std::string token = "{" + key + "}";
   for (std::size_t at = pattern.find(token); at != std::string::npos; at = pattern.find(token, at + value.size())) {

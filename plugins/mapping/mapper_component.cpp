@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "person_output.hpp"
 #include "selfsim/mapping/body_mapper.hpp"
 #include "selfsim/mapping/mapping_file.hpp"
 #include "selfsim/mapping/other_body.hpp"
@@ -50,9 +51,8 @@ class MapperComponent : public selfsim::Component {
         kind_(std::move(kind)),
         robot_ref_(args.robot),
         input_(args.params.get_string("input")),
-        output_(args.params.get_string("output")),
-        effectors_channel_(args.params.get_string("effectors")),
-        report_every_(static_cast<std::size_t>(args.params.get_int("report_every"))) {
+        report_every_(static_cast<std::size_t>(args.params.get_int("report_every"))),
+        person_(args.params.get_string("output"), args.params.get_string("effectors")) {
     links_.right_hand = args.params.get_string("right_hand_link");
     links_.left_hand = args.params.get_string("left_hand_link");
     links_.head = args.params.get_string("head_link");
@@ -74,15 +74,13 @@ class MapperComponent : public selfsim::Component {
   }
 
   void configure(selfsim::Setup& setup) override {
-    if (!body_) {
-      auto model = setup.services().get<selfsim::robot::RobotModelCache>()->load(robot_ref_, name_);
+    auto model = setup.services().get<selfsim::robot::RobotModelCache>()->load(robot_ref_, name_);
+    if (!mapper_) {
       mapper_ = std::make_unique<mapping::BodyMapper>(*model, std::move(zones_));
-      body_ = std::make_unique<mapping::OtherBody>(model, links_);
       reported_.assign(mapper_->zones(), 0);
     }
+    person_.configure(setup, model, links_);
     in_ = setup.consume<selfsim::mocap::MocapFrame>(input_);
-    out_ = setup.produce<mapping::OtherJointState>(output_);
-    if (!effectors_channel_.empty()) effectors_out_ = setup.produce<mapping::OtherEffectors>(effectors_channel_);
   }
 
   void tick(selfsim::TickContext& tick) override {
@@ -90,13 +88,7 @@ class MapperComponent : public selfsim::Component {
       const bool mapped = mapper_->map(frame, joints_);
       report_skipped(tick);
       if (!mapped) continue;
-      out_.publish(joints_);
-      out_.post(joints_);
-      if (!effectors_channel_.empty()) {
-        body_->follow(joints_, effectors_);
-        effectors_out_.publish(effectors_);
-        effectors_out_.post(effectors_);
-      }
+      person_.publish(joints_);
     }
   }
 
@@ -115,18 +107,15 @@ class MapperComponent : public selfsim::Component {
 
   std::string name_, kind_;
   selfsim::RobotModelRef robot_ref_;
-  std::string input_, output_, effectors_channel_;
+  std::string input_;
   std::size_t report_every_;
   mapping::EffectorLinks links_;
   std::vector<std::unique_ptr<mapping::ZoneMapper>> zones_;  // until configure() builds the body map
   std::unique_ptr<mapping::BodyMapper> mapper_;
-  std::unique_ptr<mapping::OtherBody> body_;
   std::vector<std::size_t> reported_;
   mapping::OtherJointState joints_;
-  mapping::OtherEffectors effectors_;
   selfsim::Subscriber<selfsim::mocap::MocapFrame> in_;
-  selfsim::Publisher<mapping::OtherJointState> out_;
-  selfsim::Publisher<mapping::OtherEffectors> effectors_out_;
+  selfsim::mapping_plugin::PersonOutput person_;
 };
 
 struct LinearMapperComponent final : MapperComponent {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "person_output.hpp"
 #include "selfsim/mapping/other_body.hpp"
 #include "selfsim/mapping/retarget.hpp"
 #include "selfsim/mocap/bvh.hpp"
@@ -43,20 +44,18 @@ class RetargetComponent final : public selfsim::Component {
   explicit RetargetComponent(const ComponentArgs& args)
       : args_(args),
         input_(args.params.get_string("input")),
-        output_(args.params.get_string("output")),
-        effectors_channel_(args.params.get_string("effectors")),
         report_every_(static_cast<std::size_t>(args.params.get_int("report_every"))),
-        metres_per_unit_(mocap::units_to_metres(args.params.get_string("skeleton_units"))) {}
+        metres_per_unit_(mocap::units_to_metres(args.params.get_string("skeleton_units"))),
+        person_(args.params.get_string("output"), args.params.get_string("effectors")) {}
 
   void configure(selfsim::Setup& setup) override {
+    auto model = setup.services().get<selfsim::robot::RobotModelCache>()->load(args_.robot, args_.name);
     if (!retargeter_) {
-      auto model = setup.services().get<selfsim::robot::RobotModelCache>()->load(args_.robot, args_.name);
       mapping::RetargetOptions options;
       options.up = args_.params.get_string("up");
       if (args_.params.get_bool("left_handed")) options.left_handed = true;
       retargeter_ = std::make_unique<mapping::Retargeter>(mocap::BvhClip::load(args_.params.get_string("skeleton")),
                                                           model, mapping::RetargetRobot{}, options);
-      body_ = std::make_unique<mapping::OtherBody>(model, mapping::EffectorLinks{});
       joints_.positions = model->neutral_configuration();
       joints_.mapped.assign(model->dof(), 0);
       for (const auto dof : retargeter_->driven_dofs()) joints_.mapped[static_cast<std::size_t>(dof)] = 1;
@@ -69,9 +68,8 @@ class RetargetComponent final : public selfsim::Component {
       }
       values_.resize(names_.size());
     }
+    person_.configure(setup, model, mapping::EffectorLinks{});
     in_ = setup.consume<mocap::MocapFrame>(input_);
-    out_ = setup.produce<mapping::OtherJointState>(output_);
-    if (!effectors_channel_.empty()) effectors_out_ = setup.produce<mapping::OtherEffectors>(effectors_channel_);
   }
 
   void tick(selfsim::TickContext& tick) override {
@@ -86,13 +84,7 @@ class RetargetComponent final : public selfsim::Component {
       retargeter_->map(values_, joints_.positions);
       joints_.time = frame.t;
       joints_.frame = mapped_++;
-      out_.publish(joints_);
-      out_.post(joints_);
-      if (!effectors_channel_.empty()) {
-        body_->follow(joints_, effectors_);
-        effectors_out_.publish(effectors_);
-        effectors_out_.post(effectors_);
-      }
+      person_.publish(joints_);
     }
   }
 
@@ -123,11 +115,10 @@ class RetargetComponent final : public selfsim::Component {
   }
 
   ComponentArgs args_;
-  std::string input_, output_, effectors_channel_;
+  std::string input_;
   std::size_t report_every_;
   double metres_per_unit_;
   std::unique_ptr<mapping::Retargeter> retargeter_;
-  std::unique_ptr<mapping::OtherBody> body_;
   std::vector<std::string> names_;
   std::vector<double> scale_, values_;
   std::shared_ptr<const std::vector<std::string>> table_;
@@ -135,10 +126,8 @@ class RetargetComponent final : public selfsim::Component {
   std::string problem_;
   std::size_t dropped_ = 0, mapped_ = 0;
   mapping::OtherJointState joints_;
-  mapping::OtherEffectors effectors_;
   selfsim::Subscriber<mocap::MocapFrame> in_;
-  selfsim::Publisher<mapping::OtherJointState> out_;
-  selfsim::Publisher<mapping::OtherEffectors> effectors_out_;
+  selfsim::mapping_plugin::PersonOutput person_;
 };
 
 }  // namespace

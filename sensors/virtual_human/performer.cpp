@@ -317,10 +317,10 @@ void Performer::imitate(double t) {
     if (when <= seen_at) delayed = &q;
   }
   if (delayed != nullptr && !links_.empty()) {
-    std::vector<std::string> shown;
+    std::vector<std::string> moving;  // zones seen moving in the window, each checked once
     for (std::size_t l = 0; l < links_.size(); ++l) {
       const std::string& zone = options_.imitation[l].zone;
-      if (std::find(shown.begin(), shown.end(), zone) != shown.end()) continue;
+      if (std::find(moving.begin(), moving.end(), zone) != moving.end()) continue;
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (const auto& [when, q] : robot_history_) {
         if (when < seen_at - options_.show_window || when > seen_at) continue;
@@ -328,7 +328,7 @@ void Performer::imitate(double t) {
         hi = std::max(hi, q[static_cast<Eigen::Index>(links_[l].first)]);
       }
       if (hi - lo > options_.show_threshold) {
-        shown.push_back(zone);
+        moving.push_back(zone);
         last_shown_[zone] = seen_at;
       }
     }
@@ -339,7 +339,7 @@ void Performer::imitate(double t) {
     // on moving others for show_window.
     double latest = -std::numeric_limits<double>::infinity();
     for (const auto& [zone, when] : last_shown_) latest = std::max(latest, when);
-    shown.clear();
+    std::vector<std::string> shown;
     for (const auto& [zone, when] : last_shown_) {
       if (when >= latest - options_.show_window) shown.push_back(zone);
     }

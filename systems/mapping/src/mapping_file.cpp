@@ -13,6 +13,7 @@
 #include "selfsim/mapping/rbf_residual_mapper.hpp"
 #include "selfsim/util/error.hpp"
 #include "selfsim/util/nearest.hpp"
+#include "yaml_file.hpp"
 
 namespace selfsim::mapping {
 
@@ -354,23 +355,13 @@ void save_mapping(const ZoneMapper& mapper, const std::filesystem::path& file) {
 }
 
 std::unique_ptr<ZoneMapper> load_mapping(const std::filesystem::path& file, const MappingExpectation& expect) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError({file.string()}, "cannot read the mapping file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError({file.string()}, "cannot read the mapping file");
-  return parse_mapping(text.str(), file.string(), expect);
+  return parse_mapping(detail::read_text_file(file, "the mapping file"), file.string(), expect);
 }
 
 std::unique_ptr<ZoneMapper> parse_mapping(const std::string& yaml, const std::string& source_name,
                                           const MappingExpectation& expect) {
   YamlReader r(source_name);
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(r.at(e.mark), e.msg);
-  }
+  const YAML::Node loaded = detail::load_yaml(yaml, r);
   const YAML::Node& root = loaded;  // const: looking a key up never adds it
   if (!root.IsMap()) r.stop(root, "a mapping file is a mapping of keys (selfsim_mapping: 1, robot, zone, mapper...)");
   r.check_map(

@@ -9,6 +9,7 @@
 #include "selfsim/config/yaml_reader.hpp"
 #include "selfsim/util/error.hpp"
 #include "selfsim/util/nearest.hpp"
+#include "yaml_file.hpp"
 
 namespace selfsim::mapping {
 
@@ -89,21 +90,12 @@ ZoneDefinition read_zone(YamlReader& r, const std::string& robot, const YAML::No
 }  // namespace
 
 std::vector<ZoneDefinition> load_zones(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError({file.string()}, "cannot read the zones file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_zones(text.str(), file.string());
+  return parse_zones(detail::read_text_file(file, "the zones file"), file.string());
 }
 
 std::vector<ZoneDefinition> parse_zones(const std::string& yaml, const std::string& source_name) {
   YamlReader r(source_name);
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw InputError(r.at(e.mark), e.msg);
-  }
+  const YAML::Node loaded = detail::load_yaml(yaml, r);
   const YAML::Node& root = loaded;
   if (!root.IsMap()) r.stop(root, "a zones file is a mapping with 'robot' and 'zones'");
   r.check_map(root, "a zones file", {"robot", "zones"});

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include "../../support/files.hpp"
 #include "run_cli.hpp"
 
 using ::testing::HasSubstr;
@@ -23,17 +24,10 @@ namespace {
 
 using selfsim::cli_test::run_cli;
 
-fs::path scratch(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("selfsim_calibrate_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 const std::string kConfig = std::string(SELFSIM_SOURCE_DIR) + "/configs/calibration.yaml";
 
 TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
-  const fs::path dir = scratch("torso");
+  const fs::path dir = selfsim::test_support::scratch_dir("calibrate_torso");
   const auto r =
       run_cli("calibrate " + kConfig + " --zone torso --json --out " + (dir / "torso.yaml").string(), dir / "err.txt");
   ASSERT_EQ(r.status, 0) << r.text << r.err;
@@ -50,8 +44,7 @@ TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
   EXPECT_LT(j["rms_deg"].get<double>(), j["linear_rms_deg"].get<double>()) << r.text;
   EXPECT_LT(j["simulated_s"].get<double>(), 180.0) << "a few simulated minutes";
   EXPECT_THAT(r.err, HasSubstr("9/14")) << "the progress line";
-  std::ifstream saved(dir / "torso.yaml");
-  std::string text((std::istreambuf_iterator<char>(saved)), std::istreambuf_iterator<char>());
+  const std::string text = selfsim::test_support::read_text(dir / "torso.yaml");
   EXPECT_THAT(text, HasSubstr("zone: torso"));
   EXPECT_THAT(text, HasSubstr("mapper: rbf_residual"));
   EXPECT_THAT(text, HasSubstr("samples: 9"));
@@ -60,7 +53,7 @@ TEST(CalibrateCommand, TheTorsoIsLearnedBetterThanTheLinearBaseline) {
 // The thesis's arm: 15 babbled poses train its six joints to within 3 degrees and 2 cm at
 // the fingertip on poses it never babbled, in a couple of simulated minutes.
 TEST(CalibrateCommand, TheRightArmFromFifteenPosesIsWithinThreeDegreesAndTwoCentimetres) {
-  const fs::path dir = scratch("arm");
+  const fs::path dir = selfsim::test_support::scratch_dir("calibrate_arm");
   const auto r = run_cli("calibrate " + kConfig + " --zone right_arm --json --out " + (dir / "arm.yaml").string(),
                          dir / "err.txt");
   ASSERT_EQ(r.status, 0) << r.text << r.err;
@@ -80,7 +73,7 @@ TEST(CalibrateCommand, TheRightArmFromFifteenPosesIsWithinThreeDegreesAndTwoCent
 }
 
 TEST(CalibrateCommand, AZoneTheRobotLacksAndAConfigWithoutBabblingAreRefused) {
-  const fs::path dir = scratch("bad");
+  const fs::path dir = selfsim::test_support::scratch_dir("calibrate_bad");
   const auto nose = run_cli("calibrate " + kConfig + " --zone nose", dir / "err.txt");
   EXPECT_EQ(nose.status, 1);
   EXPECT_THAT(nose.err, HasSubstr("no zone 'nose'"));

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "../../support/files.hpp"
 #include "run_cli.hpp"
 #include "selfsim/mocap/bvh.hpp"
 
@@ -25,13 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using selfsim::cli_test::run_cli;
-
-fs::path scratch() {
-  auto dir = fs::temp_directory_path() / ("selfsim_map_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // The clip in Z-up metres with Mixamo's names: the root turned from Y up to Z up, every
 // length scaled by 1/100.
@@ -95,7 +89,7 @@ std::vector<std::vector<double>> read_csv(const fs::path& file, std::string& hea
 const std::string kSource = SELFSIM_SOURCE_DIR;
 
 TEST(MapCommand, AnotherToolsAxesUnitsAndNamesGiveTheSameLeo) {
-  const fs::path dir = scratch();
+  const fs::path dir = selfsim::test_support::scratch_dir("map_tools");
   const auto exported = run_cli("bvh export " + kSource + "/configs/scenarios/buttons.yaml " +
                                 (dir / "take.bvh").string() + " --rate 20");
   ASSERT_EQ(exported.status, 0) << exported.text;
@@ -131,7 +125,7 @@ TEST(MapCommand, AnotherToolsAxesUnitsAndNamesGiveTheSameLeo) {
 }
 
 TEST(MapCommand, ASkeletonWithoutArmsIsRefused) {
-  const fs::path dir = scratch();
+  const fs::path dir = selfsim::test_support::scratch_dir("map_no_arms");
   std::ofstream(dir / "legs.bvh")
       << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
          "  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"

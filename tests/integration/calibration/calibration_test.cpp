@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/config/config.hpp"
 #include "selfsim/events/event_log.hpp"
 #include "selfsim/mapping/mapping_file.hpp"
@@ -15,8 +16,7 @@ using namespace selfsim;
 using test_support::of_type;
 
 TEST(Calibration, EachZoneOfOneRunGetsItsOwnMapAndScore) {
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_calibration_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const auto dir = test_support::scratch_dir("calibration");
   Config config = load_config(std::string(SELFSIM_SOURCE_DIR) + "/configs/calibration.yaml");
   for (auto& c : config.components) {
     if (c.type != "actions.motor_babbling") continue;

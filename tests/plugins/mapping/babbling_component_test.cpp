@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../../support/component_rig.hpp"
+#include "../../support/files.hpp"
 
 namespace {
 
@@ -39,8 +40,7 @@ TEST(BabblingComponent, BadConfigurationsAreNamed) {
               HasSubstr("no held_out poses for zone 'head'"));
   EXPECT_EQ(problem_of({{"zones", std::vector<std::string>{"head"}}, {"held_out", false}}), "");
   EXPECT_THAT(problem_of({{"window_s", 5.0}}), HasSubstr("longer than hold_s"));
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_babbling_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = selfsim::test_support::scratch_dir("babbling_component");
   std::ofstream(dir / "zones.yaml") << "robot: baxter\nzones:\n  right_arm:\n    defaults:\n"
                                        "      - {joint: right_elbow, channel: right_elbow.Xrotation, gain: 0.01}\n";
   EXPECT_THAT(

@@ -10,6 +10,7 @@
 
 #include "../../support/component_rig.hpp"
 #include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/mapping/other_body.hpp"
 #include "selfsim/mapping/retarget.hpp"
 #include "selfsim/mocap/bvh.hpp"
@@ -25,27 +26,27 @@ using ::testing::HasSubstr;
 const std::string kPlugin = std::string(SELFSIM_PLUGIN_DIR) + "/selfsim_mapping.so";
 const std::string kLeo = std::string(SELFSIM_SOURCE_DIR) + "/configs/robots/leo/leo.urdf";
 
-std::string joint(const std::string& kind, const std::string& name, const std::string& offset, const std::string& inner,
-                  bool root = false) {
+// One BVH joint block: `inner` its children, or an End Site when there are none.
+std::string joint(const std::string& name, const std::string& offset, const std::string& inner, bool root = false) {
   return std::string(root ? "ROOT " : "JOINT ") + name + "\n{\nOFFSET " + offset + "\nCHANNELS " +
          (root ? "6 Xposition Yposition Zposition " : "3 ") + "Zrotation Xrotation Yrotation\n" + inner +
-         (inner.empty() ? "End Site\n{\nOFFSET 0 -5 0\n}\n" : "") + "}\n" + kind.substr(0, 0);
+         (inner.empty() ? "End Site\n{\nOFFSET 0 -5 0\n}\n" : "") + "}\n";
 }
 
 // A T-pose skeleton in Y-up centimetres, two frames: rest, then the right elbow bent.
 std::string skeleton_text() {
   const auto arm = [](const std::string& side, double x) {
     const std::string s = std::to_string(x);
-    return joint("", side + "Shoulder", s.substr(0, s.find('.') + 2) + " 45 0",
-                 joint("", side + "Arm", std::to_string(x * 2) + " 0 0",
-                       joint("", side + "ForeArm", std::to_string(x * 6) + " 0 0",
-                             joint("", side + "Hand", std::to_string(x * 5.4) + " 0 0", ""))));
+    return joint(side + "Shoulder", s.substr(0, s.find('.') + 2) + " 45 0",
+                 joint(side + "Arm", std::to_string(x * 2) + " 0 0",
+                       joint(side + "ForeArm", std::to_string(x * 6) + " 0 0",
+                             joint(side + "Hand", std::to_string(x * 5.4) + " 0 0", ""))));
   };
   std::string h =
       "HIERARCHY\n" +
-      joint("", "Hips", "0 0 0",
-            joint("", "Spine", "0 20 0",
-                  joint("", "Neck", "0 30 0", joint("", "Head", "0 10 0", "")) + arm("Left", 5.0) + arm("Right", -5.0)),
+      joint("Hips", "0 0 0",
+            joint("Spine", "0 20 0",
+                  joint("Neck", "0 30 0", joint("Head", "0 10 0", "")) + arm("Left", 5.0) + arm("Right", -5.0)),
             true);
   std::string frames = "MOTION\nFrames: 2\nFrame Time: 0.01\n";
   const int channels = 6 + 3 * 11;
@@ -60,8 +61,7 @@ std::string skeleton_text() {
 }
 
 TEST(RetargetComponent, MapsSuitFramesAsTheRetargeterMapsTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_retarget_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = selfsim::test_support::scratch_dir("retarget_component");
   std::ofstream(dir / "skeleton.bvh") << skeleton_text();
   const auto clip = selfsim::mocap::BvhClip::load(dir / "skeleton.bvh");
   ASSERT_EQ(clip.joints()[10].name, "RightForeArm");
