@@ -133,11 +133,15 @@ struct RbfResidualMapperComponent final : MapperComponent {
 void register_motor_babbling(selfsim::PluginRegistrar& registrar);  // babbling_component.cpp
 void register_imitation(selfsim::PluginRegistrar& registrar);       // imitation_component.cpp
 void register_retarget(selfsim::PluginRegistrar& registrar);        // retarget_component.cpp
+void register_face_babbling(selfsim::PluginRegistrar& registrar);   // face_babbling_component.cpp
+void register_face_mapper(selfsim::PluginRegistrar& registrar);     // face_mapper_component.cpp
 
 SELFSIM_PLUGIN(mapping, "0.2.0") {
   register_motor_babbling(registrar);
   register_imitation(registrar);
   register_retarget(registrar);
+  register_face_babbling(registrar);
+  register_face_mapper(registrar);
   registrar.add<LinearMapperComponent>(
       "mapper.linear", "Body map, the baseline: each robot joint an affine function of its suit channel");
   registrar.add<RbfMapperComponent>("mapper.rbf",

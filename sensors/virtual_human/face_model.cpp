@@ -188,6 +188,62 @@ std::vector<ExpressionShape> make_expression_shapes() {
   ExpressionShape right_wink{"right_wink"};
   right_wink.close_right = 1.0;
   out.push_back(right_wink);
+
+  // One side's brows and lids alone, and the mouth's parts alone: what a person shows
+  // when imitating one region of a robot's face (a raised inner brow, a widened eye).
+  for (const bool left : {true, false}) {
+    const double outward = left ? 1.0 : -1.0;  // the person's left is at positive x
+    const Point inner = left ? kLeftBrowInner : kRightBrowInner;
+    const Point middle = left ? kLeftBrowMiddle : kRightBrowMiddle;
+    const Point outer = left ? kLeftBrowOuter : kRightBrowOuter;
+    const Point upper_lid = left ? kLeftUpperLid : kRightUpperLid;
+    const Point lower_lid = left ? kLeftLowerLid : kRightLowerLid;
+
+    ExpressionShape inner_up{left ? "left_brow_inner_up" : "right_brow_inner_up"};
+    inner_up.displacement[inner] = {0.0, -0.045};
+    inner_up.displacement[middle] = {0.0, -0.02};
+    out.push_back(inner_up);
+
+    ExpressionShape outer_up{left ? "left_brow_outer_up" : "right_brow_outer_up"};
+    outer_up.displacement[outer] = {0.0, -0.045};
+    outer_up.displacement[middle] = {0.0, -0.02};
+    out.push_back(outer_up);
+
+    ExpressionShape down{left ? "left_brow_down" : "right_brow_down"};
+    down.displacement[inner] = {-0.015 * outward, 0.03};
+    down.displacement[middle] = {0.0, 0.03};
+    down.displacement[outer] = {0.0, 0.02};
+    out.push_back(down);
+
+    ExpressionShape wide{left ? "left_eye_wide" : "right_eye_wide"};
+    wide.displacement[upper_lid] = {0.0, -0.02};
+    wide.displacement[lower_lid] = {0.0, 0.005};
+    out.push_back(wide);
+
+    ExpressionShape lower_lid_up{left ? "left_lower_lid_up" : "right_lower_lid_up"};
+    lower_lid_up.displacement[lower_lid] = {0.0, -0.02};
+    out.push_back(lower_lid_up);
+  }
+
+  ExpressionShape corners_up{"mouth_corners_up"};
+  move_both(corners_up.displacement, kLeftMouthCorner, 0.01, -0.04);
+  out.push_back(corners_up);
+
+  ExpressionShape corners_down{"mouth_corners_down"};
+  move_both(corners_down.displacement, kLeftMouthCorner, -0.005, 0.035);
+  out.push_back(corners_down);
+
+  ExpressionShape stretch{"mouth_stretch"};
+  move_both(stretch.displacement, kLeftMouthCorner, 0.04, 0.0);
+  out.push_back(stretch);
+
+  ExpressionShape upper_lip_up{"upper_lip_up"};
+  upper_lip_up.displacement[kUpperLip] = {0.0, -0.03};
+  out.push_back(upper_lip_up);
+
+  ExpressionShape lower_lip_down{"lower_lip_down"};
+  lower_lip_down.displacement[kLowerLip] = {0.0, 0.04};
+  out.push_back(lower_lip_down);
   return out;
 }
 

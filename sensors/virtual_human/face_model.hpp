@@ -27,6 +27,14 @@
 //   eyes_closed    both eyes' lids only
 //   left_wink      the left eye's lids only
 //   right_wink     the right eye's lids only
+//   left_brow_inner_up, right_brow_inner_up   one brow's inner end (and a little its middle)
+//   left_brow_outer_up, right_brow_outer_up   one brow's outer end (and a little its middle)
+//   left_brow_down, right_brow_down           one brow, down and in
+//   left_eye_wide, right_eye_wide             one eye's lids apart
+//   left_lower_lid_up, right_lower_lid_up     one eye's lower lid up
+//   mouth_corners_up, mouth_corners_down      both mouth corners only (no cheek raise)
+//   mouth_stretch                             both mouth corners outwards
+//   upper_lip_up, lower_lip_down              one lip only
 //   blink          both eyes' lids, briefly: a deliberate blink that leaves the blend alone
 #pragma once
 

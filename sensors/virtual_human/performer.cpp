@@ -73,6 +73,10 @@ Performer::Performer(const Body& body, Scenario scenario, PerformerOptions optio
       }
       links_.emplace_back(static_cast<std::size_t>(joint - robot_joints_.begin()), *channel);
     }
+    if (!options_.face_imitation.links.empty()) {
+      face_imitation_.emplace(options_.face_imitation, robot_joints_, FaceModel::expressions(),
+                              seed ^ 0x3c6ef372fe94f82bULL);
+    }
   }
   std::vector<std::string> object_ids;
   for (const auto& [id, object] : objects_) object_ids.push_back(id);
@@ -242,6 +246,8 @@ void Performer::begin_step(double t) {
   truth_.expression.clear();
   truth_.imitated_zones.clear();
   truth_.distraction = false;
+  truth_.imitated_face_regions.clear();
+  truth_.face_distraction.clear();
   truth_.object.clear();
   if (next_step_ == scenario_.steps.size()) {
     ++repetition_;
@@ -294,6 +300,7 @@ void Performer::begin_step(double t) {
       distraction_rate_ = step.distraction_rate;
       distraction_start_ = distraction_end_ = -1;
       std::fill(velocity_.begin(), velocity_.end(), 0.0);
+      if (face_imitation_) face_imitation_->reset(t);
       step_end_ = t + step.seconds;
       truth_.motion_end = step_end_;
       break;
@@ -376,6 +383,7 @@ void Performer::imitate(double t) {
         std::pow(std::sin(M_PI * (t - distraction_start_) / (distraction_end_ - distraction_start_)), 2);
     for (std::size_t i = 0; i < target.size(); ++i) target[i] += distraction_offsets_[i] * bump;
   }
+  imitate_face(t);
   // A person's tracking: a critically damped follow of the target (about a second to settle).
   constexpr double kOmega = 2.0 * M_PI * 0.8;
   for (std::size_t i = 0; i < values_.size(); ++i) {
@@ -383,6 +391,21 @@ void Performer::imitate(double t) {
     velocity_[i] += a * dt;
     values_[i] += velocity_[i] * dt;
   }
+}
+
+void Performer::imitate_face(double t) {
+  if (!face_imitation_ || robot_history_.empty()) return;
+  face_imitation_->step(t, robot_history_.back().second);
+  for (auto& e : face_imitation_->take_events()) {
+    e.payload["step"] = truth_.step;
+    events_.push_back({e.type, std::move(e.payload)});
+  }
+  if (face_imitation_->changed()) {
+    face_.set_weights(face_imitation_->target(), t, 0.0);
+    face_shown_ = true;
+  }
+  truth_.imitated_face_regions = face_imitation_->imitated_regions();
+  truth_.face_distraction = face_imitation_->distraction();
 }
 
 void Performer::step(double t, const Eigen::VectorXd& robot) {

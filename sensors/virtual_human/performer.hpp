@@ -4,18 +4,21 @@
 // after each motion, so a segmenter can cut at them), solves the arm's inverse kinematics
 // every tick, and keeps the script's ground truth. In an imitate step it follows the
 // robot's joints instead, after a reaction delay, only in the zones the robot is moving,
-// with occasional movements that imitate nothing.
+// with occasional movements that imitate nothing; its face imitates the robot's face
+// region by region (face_imitation.hpp).
 #pragma once
 
 #include <deque>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "body.hpp"
+#include "face_imitation.hpp"
 #include "face_model.hpp"
 #include "scenario.hpp"
 #include "selfsim/mocap/face_frame.hpp"
@@ -55,6 +58,7 @@ struct PerformerOptions {
   double focal_px = 600.0;
   double image_width = 640, image_height = 480;
   FaceOptions face;
+  FaceImitationOptions face_imitation;  // no links: the face never imitates
 };
 
 struct PerformerEvent {
@@ -99,6 +103,7 @@ class Performer {
   [[nodiscard]] HandPose hand_at(double t) const;
   [[nodiscard]] HandPose press_pose(const Eigen::Vector3d& contact, double depth) const;
   void imitate(double t);
+  void imitate_face(double t);
   void check_reach() const;
 
   Body body_;
@@ -109,6 +114,7 @@ class Performer {
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   FaceModel face_;
+  std::optional<FaceImitation> face_imitation_;  // when the scenario imitates and there are face links
 
   std::vector<double> values_;
   std::vector<double> rest_values_;

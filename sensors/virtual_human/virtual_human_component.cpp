@@ -154,6 +154,116 @@ std::vector<vh::ImitationLink> imitation_from(const json& j, const std::string& 
   return links;
 }
 
+// Leo's face joints the person imitates, region by region, each with the expression a
+// person shows for it (weights per metre or radian).
+json default_face_links() {
+  json links = json::array();
+  const auto link = [&](const std::string& robot, const std::string& region, const std::string& raises,
+                        const std::string& lowers, double gain, double lower_gain) {
+    json l{{"robot", robot}, {"region", region}, {"gain", gain}};
+    if (!raises.empty()) l["raises"] = raises;
+    if (!lowers.empty()) l["lowers"] = lowers;
+    if (lower_gain > 0.0) l["lower_gain"] = lower_gain;
+    links.push_back(l);
+  };
+  for (const std::string side : {"right", "left"}) {
+    const std::string region = side + "_eye_brow";
+    link(side + "_brow_inner", region, side + "_brow_inner_up", side + "_brow_down", 70, 0);
+    link(side + "_brow_middle", region, side + "_brow_up", side + "_brow_down", 60, 0);
+    link(side + "_brow_outer", region, side + "_brow_outer_up", side + "_brow_down", 70, 0);
+    link(side + "_upper_eyelid", region, side + "_wink", side + "_eye_wide", 0.6, 3.0);
+    link(side + "_lower_eyelid", region, side + "_eye_wide", side + "_lower_lid_up", 2.0, 1.2);
+  }
+  link("jaw", "mouth", "mouth_open", "", 4.0, 0);
+  for (const std::string side : {"right", "left"}) {
+    link(side + "_mouth_corner_raise", "mouth", "mouth_corners_up", "mouth_corners_down", 45, 0);
+    link(side + "_mouth_corner_stretch", "mouth", "mouth_stretch", "", 45, 0);
+    link(side + "_cheek", "mouth", "mouth_corners_up", "", 20, 0);
+  }
+  link("upper_lip", "mouth", "upper_lip_up", "", 80, 0);
+  link("lower_lip", "mouth", "", "lower_lip_down", 80, 0);
+  link("nose_wrinkle", "mouth", "upper_lip_up", "", 60, 0);
+  return links;
+}
+
+// How people imitate a face, as the defaults of `face_imitation`.
+json default_face_imitation() {
+  return {{"links", default_face_links()},
+          {"probability", {{"right_eye_brow", 0.6}, {"left_eye_brow", 0.6}, {"mouth", 0.85}}},
+          {"mouth_only", 0.2},
+          {"delay", {0.3, 1.5}},
+          {"gain_spread", 0.2},
+          {"distraction_rate", 0.03}};
+}
+
+vh::FaceImitationOptions face_imitation_from(const json& j, const std::string& component) {
+  const std::string what = "the 'face_imitation' of sensor.virtual_human '" + component + "'";
+  vh::FaceImitationOptions o;
+  if (!j.is_object()) throw Error(what + " must be a mapping (links, probability, mouth_only, delay, ...)");
+  const std::vector<std::string> keys = {"links",    "probability", "default_probability", "mouth_only",
+                                         "delay",    "gain_spread", "distraction_rate",    "show_threshold",
+                                         "follow_hz"};
+  for (const auto& [key, value] : j.items()) {
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+    std::string sentence = "unknown key '" + key + "' in " + what;
+    if (auto near = selfsim::nearest_name(key, keys)) sentence += " (did you mean '" + *near + "'?)";
+    throw Error(sentence);
+  }
+  const auto number = [&](const char* key, double& out) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_number()) throw Error("'" + std::string(key) + "' of " + what + " must be a number");
+    out = j[key].get<double>();
+  };
+  number("default_probability", o.default_probability);
+  number("mouth_only", o.mouth_only);
+  number("gain_spread", o.gain_spread);
+  number("distraction_rate", o.distraction_rate);
+  number("show_threshold", o.show_threshold);
+  number("follow_hz", o.follow_hz);
+  if (j.contains("delay")) {
+    const json& d = j["delay"];
+    if (!d.is_array() || d.size() != 2 || !d[0].is_number() || !d[1].is_number()) {
+      throw Error("'delay' of " + what + " must be two numbers [min, max] (s)");
+    }
+    o.delay_min = d[0].get<double>();
+    o.delay_max = d[1].get<double>();
+  }
+  if (j.contains("probability")) {
+    if (!j["probability"].is_object()) throw Error("'probability' of " + what + " must be a mapping REGION: P");
+    for (const auto& [region, p] : j["probability"].items()) {
+      if (!p.is_number()) throw Error("the probability of region '" + region + "' in " + what + " must be a number");
+      o.probability[region] = p.get<double>();
+    }
+  }
+  const json links = j.contains("links") ? j["links"] : default_face_links();  // Leo's unless given
+  if (!links.is_array()) throw Error("'links' of " + what + " must be a list of {robot, region, raises, ...}");
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const json& e = links[i];
+    const std::string item = "link " + std::to_string(i + 1) + " of " + what;
+    if (!e.is_object() || !e.contains("robot") || !e["robot"].is_string() || !e.contains("region") ||
+        !e["region"].is_string()) {
+      throw Error(item + " needs 'robot' (a joint of the robot) and 'region' (the face region it belongs to)");
+    }
+    vh::FaceImitationLink link;
+    link.robot_joint = e["robot"].get<std::string>();
+    link.region = e["region"].get<std::string>();
+    for (const auto& [key, value] : e.items()) {
+      if (key == "robot" || key == "region") continue;
+      if (key == "raises" || key == "lowers") {
+        if (!value.is_string()) throw Error(item + ": '" + key + "' must be an expression's name");
+        (key == "raises" ? link.raises : link.lowers) = value.get<std::string>();
+      } else if (key == "gain" || key == "lower_gain") {
+        if (!value.is_number()) throw Error(item + ": '" + key + "' must be a number");
+        (key == "gain" ? link.gain : link.lower_gain) = value.get<double>();
+      } else {
+        throw Error(item + " has an unknown key '" + key + "' (robot, region, raises, lowers, gain, lower_gain)");
+      }
+    }
+    o.links.push_back(link);
+  }
+  return o;
+}
+
 // The suit's skeleton in centimetres, the unit most BVH readers expect.
 selfsim::mocap::BvhClip recording_skeleton(const vh::Body& body, double frame_time) {
   selfsim::mocap::BvhClip clip;
@@ -196,6 +306,11 @@ class VirtualHuman final : public selfsim::Component {
         ParamSpec::Json(
             "imitation", default_imitation(),
             "Robot joints the person imitates: a list of {robot, channel, gain (deg per rad), offset, zone}"),
+        ParamSpec::Json("face_imitation", default_face_imitation(),
+                        "How the face imitates the robot's face in imitate steps: links [{robot, region, raises, "
+                        "lowers, gain, lower_gain}] (Leo's when left out), probability {REGION: P}, "
+                        "default_probability, mouth_only, "
+                        "delay [min, max] (s), gain_spread, distraction_rate (/s), show_threshold, follow_hz"),
         ParamSpec::Path("record_bvh", "",
                         "Write the suit's readings to this BVH file (centimetres) when the run stops"),
         ParamSpec::Bool("stop_at_end", false, "End the run when the scenario is over")};
@@ -221,6 +336,7 @@ class VirtualHuman final : public selfsim::Component {
     options_.timing_spread = args.params.get_double("timing_spread");
     options_.imitation = imitation_from(args.params.get_json("imitation"), args.name);
     options_.face.point_noise_px = args.params.get_double("face_noise_px");
+    options_.face_imitation = face_imitation_from(args.params.get_json("face_imitation"), args.name);
     channels_ = std::make_shared<const std::vector<std::string>>(body_.channel_names());
   }
 

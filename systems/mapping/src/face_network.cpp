@@ -154,6 +154,28 @@ FaceFitReport FaceNetwork::fit(const Eigen::MatrixXd& inputs, const Eigen::Matri
   return report;
 }
 
+void FaceNetwork::restore(Eigen::MatrixXd hidden_weights, Eigen::VectorXd hidden_biases, Eigen::MatrixXd output_weights,
+                          Eigen::VectorXd output_biases) {
+  const Eigen::Index hidden = hidden_weights.rows();
+  if (hidden == 0 || hidden_weights.cols() == 0 || hidden_biases.size() != hidden || output_weights.cols() != hidden ||
+      output_weights.rows() == 0 || output_biases.size() != output_weights.rows()) {
+    throw Error("a face map's weights do not fit together: " + std::to_string(hidden) + " hidden nodes of " +
+                std::to_string(hidden_weights.cols()) + " inputs with " + std::to_string(hidden_biases.size()) +
+                " biases, and " + std::to_string(output_weights.rows()) + " outputs of " +
+                std::to_string(output_weights.cols()) + " hidden nodes with " + std::to_string(output_biases.size()) +
+                " biases");
+  }
+  if (!hidden_weights.allFinite() || !hidden_biases.allFinite() || !output_weights.allFinite() ||
+      !output_biases.allFinite()) {
+    throw Error("a face map's weights hold a NaN or an infinity");
+  }
+  w1_ = std::move(hidden_weights);
+  b1_ = std::move(hidden_biases);
+  w2_ = std::move(output_weights);
+  b2_ = std::move(output_biases);
+  trained_ = true;
+}
+
 void FaceNetwork::map(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const {
   y.noalias() = w2_ * (w1_ * x + b1_).array().tanh().matrix();
   y += b2_;

@@ -149,6 +149,15 @@ TEST(FaceModel, RegionExpressionsMoveOnlyTheirRegion) {
       {"eyes_closed", set_of({left_lids, right_lids})},
       {"left_wink", set_of({left_lids})},
       {"right_wink", set_of({right_lids})},
+      {"left_brow_inner_up", {"left_brow_inner", "left_brow_middle"}},
+      {"right_brow_outer_up", {"right_brow_outer", "right_brow_middle"}},
+      {"left_brow_down", {"left_brow_inner", "left_brow_middle", "left_brow_outer"}},
+      {"right_eye_wide", set_of({right_lids})},
+      {"left_lower_lid_up", {"left_lower_lid"}},
+      {"mouth_corners_up", {"left_mouth_corner", "right_mouth_corner"}},
+      {"mouth_stretch", {"left_mouth_corner", "right_mouth_corner"}},
+      {"upper_lip_up", {"upper_lip"}},
+      {"lower_lip_down", {"lower_lip"}},
   };
   for (const auto& [expression, region] : cases) {
     FaceModel face(exact(), 1);

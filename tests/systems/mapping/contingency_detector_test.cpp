@@ -93,4 +93,36 @@ TEST(ContingencyDetector, ConstantMotionAndNoiseAreNoAnswer) {
   EXPECT_TRUE(run({}, robot, 30.0, quiet).empty()) << "the tracker's noise is no movement";
 }
 
+// A face region's features: some move with the answer, one never does (only the tracker's
+// noise moves it), and the answers are only a few times the noise. The still feature must
+// not keep the region from being still, nor the noise read as movement.
+TEST(ContingencyDetector, AFeatureThatNeverMovesAndANoisyTrackerStillGiveTheAnswers) {
+  ContingencyDetector detector;
+  std::mt19937_64 random(2);
+  std::normal_distribution<double> noise(0.0, 0.04);
+  const std::vector<double> poses = {0.25, -0.2, 0.1, 0.3, -0.1, 0.2, 0.0};
+  std::vector<ContingentResponse> out;
+  double from = 0.0, to = 0.0, moved_at = -10.0;
+  std::size_t next = 0;
+  for (double t = 0; t < 4.5 * static_cast<double>(poses.size()) + 2.0; t += kDt) {
+    const double robot = 2.0 + 4.5 * static_cast<double>(next);
+    if (next < poses.size() && t >= robot) {
+      detector.robot_moved(robot);
+      from = from + (to - from) * std::clamp((t - moved_at) / 0.5, 0.0, 1.0);
+      to = poses[next++];
+      moved_at = t + 0.8;  // the person answers 0.8 s later
+    }
+    const double s = std::clamp((t - moved_at) / 0.5, 0.0, 1.0);
+    const double x = from + (to - from) * (s * s * (3 - 2 * s));
+    Eigen::Vector3d features(x + noise(random), 0.5 * x + noise(random), 1.0 + noise(random));
+    if (auto r = detector.observe(t, features)) out.push_back(*r);
+  }
+  EXPECT_GE(out.size(), poses.size() - 2) << "every answer after the first couple";
+  for (const auto& r : out) {
+    EXPECT_LE(r.start - r.robot_start, 1.2) << "the answer's start, where it left its rest";
+    EXPECT_GE(r.start - r.robot_start, 0.6);
+  }
+  EXPECT_EQ(detector.not_contingent(), 0u) << "no noise read as a movement";
+}
+
 }  // namespace

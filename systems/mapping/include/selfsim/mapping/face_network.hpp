@@ -39,7 +39,19 @@ class FaceNetwork {
   // y = the network at x (sizes as trained; nothing checked, nothing allocated).
   void map(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
+  // The trained weights as map() uses them (the standardisation folded in): hidden x
+  // inputs, hidden, outputs x hidden, outputs. What a face map file keeps.
+  [[nodiscard]] const Eigen::MatrixXd& hidden_weights() const { return w1_; }
+  [[nodiscard]] const Eigen::VectorXd& hidden_biases() const { return b1_; }
+  [[nodiscard]] const Eigen::MatrixXd& output_weights() const { return w2_; }
+  [[nodiscard]] const Eigen::VectorXd& output_biases() const { return b2_; }
+  // A trained network from those weights. Throws selfsim::Error for sizes that do not fit
+  // together or a non-finite number; the network is then left as it was.
+  void restore(Eigen::MatrixXd hidden_weights, Eigen::VectorXd hidden_biases, Eigen::MatrixXd output_weights,
+               Eigen::VectorXd output_biases);
+
   [[nodiscard]] bool trained() const { return trained_; }
+  [[nodiscard]] Eigen::Index hidden() const { return w1_.rows(); }
   [[nodiscard]] Eigen::Index inputs() const { return w1_.cols(); }
   [[nodiscard]] Eigen::Index outputs() const { return w2_.rows(); }
 

@@ -26,6 +26,8 @@ struct HumanTruth {
   std::string expression;                          // face: the expression shown
   std::vector<std::string> imitated_zones;         // imitate: the zones the person follows now
   bool distraction = false;                        // imitate: a movement that imitates nothing
+  std::vector<std::string> imitated_face_regions;  // imitate: the face regions following the robot's face now
+  std::string face_distraction;                    // imitate: the face region moving on its own ("": none)
   bool finished = false;                           // the scenario is over
   Eigen::Vector3d hand = Eigen::Vector3d::Zero();  // the palm's centre (base frame, m)
 };
