@@ -1,11 +1,13 @@
 // motor.pose_graph: the Motor System as a component (stage motor). Reads the pose graph,
-// offers the Action System a MotionPort, plays requested movements as JointTargets for
-// the guard, and fails a movement the guard refuses.
+// offers the Action System a MotionPort and the run its pose graph (a PoseGraphService,
+// read-only), plays requested movements as JointTargets for the guard, and fails a
+// movement the guard refuses.
 #include <nlohmann/json.hpp>
 
 #include "motor_port.hpp"
 #include "selfsim/guard/guard_report.hpp"
 #include "selfsim/motor_system/motor_system.hpp"
+#include "selfsim/motor_system/pose_graph_service.hpp"
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/robot/joint_state.hpp"
 #include "selfsim/robot/model_cache.hpp"
@@ -60,6 +62,8 @@ class PoseGraphMotor final : public Component {
                     graph_file_);
       }
     }
+    setup.provide<ms::PoseGraphService>(
+        std::make_shared<ms::PoseGraphService>(ms::PoseGraphService{graph_, model_, options_.speed, graph_file_}));
     // Targets given as objects are looked up in the run's WorldView, if it has one.
     setup.provide<segmentable_actions::MotionPort>(
         std::make_shared<motor_plugin::MotorPort>(motor_, setup.require_optional<segmentable_actions::WorldView>()));

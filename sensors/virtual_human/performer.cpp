@@ -142,7 +142,9 @@ void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vect
   at = add_move(at, hover, fitts((hover.palm - segments_.right_hand.palm).norm()));
   at = add_move(at, pressed, vary(0.35));
   if (on_object) contact_start_ = at;
+  hold_start_ = at;
   at = add_hold(at, step.hold > 0 ? step.hold : vary(0.2));
+  hold_end_ = at;
   HandPose lifted = pressed;
   if (slip) {
     HandPose slid = pressed;
@@ -242,6 +244,7 @@ void Performer::begin_step(double t) {
   keys_.clear();
   imitating_ = false;
   contact_start_ = contact_end_ = -1;
+  hold_start_ = hold_end_ = -1;
   truth_.slipped = false;
   truth_.expression.clear();
   truth_.imitated_zones.clear();
@@ -306,12 +309,15 @@ void Performer::begin_step(double t) {
       break;
   }
   motion_open_ = true;
+  nlohmann::json holds = nlohmann::json::array();
+  if (hold_start_ >= 0) holds.push_back({hold_start_, hold_end_});
   events_.push_back({"human_motion_started",
                      {{"step", truth_.step},
                       {"motion", truth_.motion},
                       {"object", truth_.object},
                       {"start", truth_.motion_start},
-                      {"planned_end", truth_.motion_end}}});
+                      {"planned_end", truth_.motion_end},
+                      {"holds", std::move(holds)}}});
 }
 
 void Performer::imitate(double t) {

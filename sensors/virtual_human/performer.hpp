@@ -129,6 +129,7 @@ class Performer {
   double step_end_ = 0.0;
   std::vector<Key> keys_;
   double contact_start_ = -1, contact_end_ = -1;
+  double hold_start_ = -1, hold_end_ = -1;  // a press's planned stillness on the cap (or in the air)
   bool motion_open_ = false;
   bool face_shown_ = false;
   double last_t_ = 0.0;

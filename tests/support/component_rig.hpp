@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,8 +22,11 @@ class ComponentRig {
   // `plugin_file`: the plugin's .so; `params`: JSON values by parameter name (strings,
   // booleans, integers, numbers and lists of strings become those parameter types, anything else stays JSON).
   // `robot`: the config's `robot:` block, for components that load the robot's model.
+  // `before_configure`: provides the services the component requires, as other components
+  // of a run would.
   ComponentRig(const std::string& plugin_file, const std::string& type, const nlohmann::json& params,
-               std::string name = "rig", RobotModelRef robot = {})
+               std::string name = "rig", RobotModelRef robot = {},
+               const std::function<void(Services&)>& before_configure = {})
       : name_(std::move(name)) {
     PluginLoader(registry_).load(plugin_file);
     log_.keep_in_memory();
@@ -52,6 +56,7 @@ class ComponentRig {
       }
     }
     component_ = registry_.create(args);
+    if (before_configure) before_configure(services_);
     Setup setup(bus_, services_, name_, type);
     component_->configure(setup);
   }
@@ -96,6 +101,7 @@ class ComponentRig {
   }
   [[nodiscard]] std::vector<Event> events() const { return log_.events(); }
   [[nodiscard]] Component& component() { return *component_; }
+  [[nodiscard]] Services& services() { return services_; }
 
  private:
   // First, so it goes last: the component, its channels' values and events hold its code.

@@ -16,6 +16,7 @@ void add_motor_server_command(CLI::App& app);
 void add_camera_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_map_command(CLI::App& app);
+void add_recognize_command(CLI::App& app);
 
 // Prints an error (every problem of a ValidationError, one a line) to stderr; returns 1.
 int print_problems(const std::exception& e);

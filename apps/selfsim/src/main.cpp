@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   selfsim::cli::add_camera_command(app);
   selfsim::cli::add_calibrate_command(app);
   selfsim::cli::add_map_command(app);
+  selfsim::cli::add_recognize_command(app);
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,8 @@
 #include "selfsim/matching/movement_axis_matcher.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 
 #include "selfsim/util/error.hpp"
@@ -38,6 +40,7 @@ void MovementAxisMatcher::begin(double /*time*/) {
   builder_.reset();
   votes_.assign(keys_.count() + 1, 0);
   nearest_part_ = keys_.first_part;
+  has_observed_ = false;
   state_ = MatchState{};
 }
 
@@ -68,14 +71,41 @@ MatchState MovementAxisMatcher::observe(double time) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_part = 0;
   const auto& model = builder_.model();
+  // Branch and bound: the angle terms are never negative, so the means' and lengths' terms
+  // alone bound the distance from below (rounding included: the sums are taken in the same
+  // order as movement_axis_distance's), and a model they already put no nearer than the
+  // best so far is passed over without its angles.
+  std::array<double, kEffectorCount> cheap{};
   for (std::size_t i = 0; i < models_.size(); ++i) {
-    const double d = movement_axis_distance(model, models_[i]);
+    const MovementAxisModel& other = models_[i];
+    double bound = 0.0;
+    for (std::size_t e = 0; e < kEffectorCount; ++e) {
+      const AxisModel& a = model.effectors[e];
+      const AxisModel& b = other.effectors[e];
+      cheap[e] = (a.mean - b.mean).norm() + std::abs(a.length - b.length);
+      bound += cheap[e];
+    }
+    if (!(bound < best)) continue;
+    // As axis_distance and movement_axis_distance compute it, from the same terms.
+    double d = 0.0;
+    for (std::size_t e = 0; e < kEffectorCount; ++e) {
+      const AxisModel& a = model.effectors[e];
+      const AxisModel& b = other.effectors[e];
+      double term = cheap[e];
+      if (a.length > 0.0 && b.length > 0.0) {
+        const double angle = std::acos(std::clamp(std::abs(a.axis.dot(b.axis)), 0.0, 1.0));
+        term += angle * 0.5 * (a.length + b.length);
+      }
+      d += term;
+    }
     if (d < best) {
       best = d;
       best_part = i;
     }
   }
   ++state_.observations;
+  observed_ = model;
+  has_observed_ = true;
   if (models_.empty() || best > options_.max_distance) {
     ++votes_.back();
   } else {
@@ -107,6 +137,22 @@ MatchState MovementAxisMatcher::finish(double time) {
   if (!majority) state_.candidate.reset();
   state_.conclude(time);
   return state_;
+}
+
+std::vector<std::pair<std::string, double>> MovementAxisMatcher::scores() const {
+  std::vector<std::pair<std::string, double>> out;
+  std::vector<double> key_distance(keys_.count(), std::numeric_limits<double>::infinity());
+  if (has_observed_) {
+    for (std::size_t i = 0; i < models_.size(); ++i) {
+      auto& d = key_distance[keys_.key_of_part[i]];
+      d = std::min(d, movement_axis_distance(observed_, models_[i]));
+    }
+  }
+  for (std::size_t k = 0; k < keys_.count(); ++k) {
+    out.emplace_back(movements_->parts()[keys_.first_part[k]].movement, key_distance[k]);
+  }
+  out.emplace_back("none", options_.max_distance);
+  return out;
 }
 
 }  // namespace selfsim::matching

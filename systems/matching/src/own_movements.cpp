@@ -64,6 +64,32 @@ std::vector<ms::PoseParameters> parameter_grid(const std::vector<ms::ParameterRa
   return grid;
 }
 
+// Each part cut again where the movement reached one of its poses inside it (a person may
+// pause there although the robot does not), keeping pieces of at least 0.1 s.
+std::vector<OwnMovementPart> split_at(const std::vector<OwnMovementPart>& parts, const std::vector<double>& boundaries,
+                                      const std::vector<EffectorSample>& trajectory) {
+  constexpr double kShortest = 0.1;
+  std::vector<OwnMovementPart> out;
+  for (const auto& part : parts) {
+    std::vector<double> cuts{part.start};
+    for (const double b : boundaries) {
+      if (b > cuts.back() + kShortest && b < part.end - kShortest) cuts.push_back(b);
+    }
+    cuts.push_back(part.end);
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      OwnMovementPart piece = part;
+      piece.start = cuts[k];
+      piece.end = cuts[k + 1];
+      piece.samples.clear();
+      for (const auto& s : trajectory) {
+        if (s.time >= piece.start && s.time <= piece.end) piece.samples.push_back(s);
+      }
+      out.push_back(std::move(piece));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 OwnMovements::OwnMovements(std::vector<OwnMovementPart> parts, std::vector<std::string> still)
@@ -142,9 +168,15 @@ OwnMovements OwnMovements::build(const ms::PoseGraph& graph, std::shared_ptr<con
       for (std::size_t i = 0; i < settle; ++i, t += dt) take(segmenter.add(sample_at(t - 0.5)));
       t = 0.0;
       bool playing = true;
+      std::vector<double> boundaries;  // when the movement reached each of its poses
+      std::size_t step = player.position().step;
       while (playing) {
         playing = player.advance(dt, q);
         t += dt;
+        if (player.position().step != step) {
+          step = player.position().step;
+          boundaries.push_back(t);
+        }
         take(segmenter.add(sample_at(t)));
       }
       for (std::size_t i = 0; i < settle; ++i) {
@@ -152,6 +184,7 @@ OwnMovements OwnMovements::build(const ms::PoseGraph& graph, std::shared_ptr<con
         take(segmenter.add(sample_at(t)));
       }
       take(segmenter.flush());
+      found = split_at(found, boundaries, trajectory);
       for (std::size_t i = 0; i < found.size(); ++i) {
         for (std::size_t j = i; j < found.size() && j < i + options.max_run; ++j) {
           OwnMovementPart run = found[i];

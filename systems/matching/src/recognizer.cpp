@@ -14,6 +14,7 @@ class Borrowed final : public Matcher {
   explicit Borrowed(Matcher& m) : m_(m) {}
   [[nodiscard]] std::string name() const override { return m_.name(); }
   [[nodiscard]] const OwnMovements& repertoire() const override { return m_.repertoire(); }
+  [[nodiscard]] std::vector<std::pair<std::string, double>> scores() const override { return m_.scores(); }
   void begin(double time) override { m_.begin(time); }
   void add(const EffectorSample& sample) override { m_.add(sample); }
   MatchState observe(double time) override { return m_.observe(time); }
@@ -50,6 +51,7 @@ ChunkVerdict Recognizer::verdict(const segmentation::MotionChunk& chunk, const M
     v.last_part = part.last_part;
     v.parts = part.parts;
   }
+  if (chunk.complete) v.scores = matcher_->scores();
   if (chunk.complete && state.candidate) {
     v.final_model = state.candidate;
     v.final_movement = matcher_->repertoire().parts().at(*state.candidate).movement;

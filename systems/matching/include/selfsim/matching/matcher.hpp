@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "selfsim/matching/own_movements.hpp"
@@ -54,6 +55,10 @@ class Matcher {
   virtual MatchState observe(double time) = 0;
   // The chunk's verdict: its decision if one was taken, else the matcher's final word.
   virtual MatchState finish(double time) = 0;
+  // Why: each movement's score after the latest observation (the Movement Axis distance of
+  // its closest model, or the DTW mean cost of its best one; m, lower is closer), and
+  // "none" with the score that stands for "not one of mine".
+  [[nodiscard]] virtual std::vector<std::pair<std::string, double>> scores() const = 0;
 };
 
 // `kind`: movement_axis or dtw. Throws selfsim::Error naming the kinds for another.
@@ -64,14 +69,16 @@ struct MatcherOptions {
   double max_distance = 1.0;  // m: a chunk farther than this from every model votes "none"
   // DTW: template points, the confidence that decides early, the cost scale (m) of the
   // posterior, the mean cost (m) beyond which a chunk is "not one of mine", the beam, and
-  // the weight of where a chunk starts.
+  // the cost's place term and effector weights (dtw_matcher.hpp).
   std::size_t template_points = 24;
   double confidence = 0.9;
-  double cost_scale = 0.02;
-  double unknown_cost = 0.1;
+  double cost_scale = 0.015;
+  double unknown_cost = 0.35;
   std::size_t min_dtw_observations = 8;
   double beam = 0.1;
-  double start_weight = 0.3;
+  double place_tolerance = 0.12;  // m
+  double place_weight = 1.0;
+  double idle_weight = 1.0;
 };
 [[nodiscard]] std::unique_ptr<Matcher> make_matcher(const std::string& kind,
                                                     std::shared_ptr<const OwnMovements> movements,

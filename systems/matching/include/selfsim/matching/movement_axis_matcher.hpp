@@ -31,6 +31,7 @@ class MovementAxisMatcher final : public Matcher {
   void add(const EffectorSample& sample) override;
   MatchState observe(double time) override;
   MatchState finish(double time) override;
+  [[nodiscard]] std::vector<std::pair<std::string, double>> scores() const override;
 
   [[nodiscard]] const std::vector<MovementAxisModel>& models() const noexcept { return models_; }
 
@@ -44,6 +45,10 @@ class MovementAxisMatcher final : public Matcher {
   MovementAxisBuilder builder_;
   std::vector<std::size_t> votes_;         // per key, and "none" last
   std::vector<std::size_t> nearest_part_;  // per key: its part closest at the latest vote for it
+  // The chunk's model at the latest observation (scores() measures each key's closest
+  // model from it on demand), if there was one.
+  MovementAxisModel observed_;
+  bool has_observed_ = false;
   MatchState state_;
 };
 

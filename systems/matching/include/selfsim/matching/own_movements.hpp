@@ -5,9 +5,9 @@
 // person's stream, so that a model covers the same part of a movement as a person's chunk
 // (the reach to the button, then the return; not the hold on it). People pause where the
 // robot barely stops, and glide where it pauses: the robot's trajectory is cut with a
-// shorter pause (cut_pause_s: wherever it comes to rest between two poses), and every run
-// of consecutive parts (the stops between them included) is a model too, so that however
-// a person's motion is cut, some run covers the same stretch. A
+// shorter pause (cut_pause_s: wherever it comes to rest between two poses) and at every
+// pose it reaches, and every run of consecutive parts (the stops between them included) is
+// a model too, so that however a person's motion is cut, some run covers the same stretch. A
 // blended movement (push at x, y) is sampled on a grid over its parameters' ranges; each
 // sample gives models with its parameters. Computed once, when a matcher is configured.
 #pragma once

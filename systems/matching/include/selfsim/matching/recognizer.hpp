@@ -33,6 +33,7 @@ struct ChunkVerdict {
   // decision).
   std::optional<std::size_t> final_model;
   std::string final_movement;
+  std::vector<std::pair<std::string, double>> scores;  // the matcher's scores() at the chunk's end
 };
 
 struct RecognitionStep {

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "selfsim/component/services.hpp"
 #include "selfsim/segmentation/effector_sample.hpp"
 
 namespace selfsim::segmentation {
@@ -120,3 +121,12 @@ class PauseSegmenter {
 };
 
 }  // namespace selfsim::segmentation
+
+// A segmenter shares its options as a declared service named after its output channel, so
+// that whatever follows its chunks can cut other streams the same way.
+namespace selfsim {
+template <>
+struct ServiceProvidedBy<segmentation::PauseOptions> {
+  static constexpr const char* text = "segmenter.pause with output: {instance} provides it";
+};
+}  // namespace selfsim
