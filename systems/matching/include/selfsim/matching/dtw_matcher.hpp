@@ -16,11 +16,11 @@
 //          the template: a person seen through a body map stands a little off the robot's
 //          own pose everywhere, and reaches from there;
 //   place  place_weight times how far their positions are apart beyond place_tolerance:
-//          where a motion goes counts (a press in the air beyond the table is no push),
-//          but not the few centimetres a body map puts a person's hand off the robot's;
+//          where a motion goes counts, but not the few centimetres a body map puts a
+//          person's hand off the robot's;
 // each weighted by how much the template moves that effector relative to the one it moves
-// most (never below idle_weight): a push is the hand's, a nod the head's, and a person
-// who leans while pressing has not nodded.
+// most, never below idle_weight (1 by default: every effector counts fully; lower, a
+// person who leans while pressing is forgiven the head, and a nod the hands).
 //
 // A movement's score is its best model's mean cost; the posterior is a softmax of
 // -score / cost_scale over the movements and "none" (scored unknown_cost). A match is
