@@ -148,25 +148,7 @@ void save_face_map(const FaceRegionMap& map, const std::filesystem::path& file) 
     throw Error("cannot save the face map of region '" + map.region + "' to " + file.string() + ": it is not trained");
   }
   const std::string text = face_map_to_yaml(map);
-  const std::filesystem::path temporary = file.string() + ".tmp";
-  std::error_code ignored;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw Error("cannot write the face map file " + file.string() + " (cannot create " + temporary.string() + ")");
-    out << text;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(temporary, ignored);
-      throw Error("cannot write the face map file " + file.string());
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::filesystem::remove(temporary, ignored);
-    throw Error("cannot write the face map file " + file.string() + ": " + error.message());
-  }
+  detail::write_text_file_atomically(file, text, "the face map file");
 }
 
 FaceRegionMap load_face_map(const std::filesystem::path& file, const FaceMapExpectation& expect) {

@@ -332,26 +332,7 @@ void save_mapping(const ZoneMapper& mapper, const std::filesystem::path& file) {
     throw Error("cannot save mapper." + std::string(mapper.kind()) + " to " + file.string() + ": it is not trained");
   }
   const std::string text = mapping_to_yaml(mapper);
-  // Written beside the file and renamed over it, so a reader never sees half a mapping.
-  const std::filesystem::path temporary = file.string() + ".tmp";
-  std::error_code ignored;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw Error("cannot write the mapping file " + file.string() + " (cannot create " + temporary.string() + ")");
-    out << text;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(temporary, ignored);
-      throw Error("cannot write the mapping file " + file.string());
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::filesystem::remove(temporary, ignored);
-    throw Error("cannot write the mapping file " + file.string() + ": " + error.message());
-  }
+  detail::write_text_file_atomically(file, text, "the mapping file");
 }
 
 std::unique_ptr<ZoneMapper> load_mapping(const std::filesystem::path& file, const MappingExpectation& expect) {
