@@ -170,6 +170,9 @@ std::uint64_t Scheduler::run() {
 
 void Scheduler::stop_all() {
   if (stopped_ || !started_) return;
+  // A component handed over after the last tick still joins, so that it is stopped with the rest:
+  // an accepted hot add is never dropped without a trace because a stop came first.
+  admit_handed_over();
   stopped_ = true;
   std::vector<ScheduledComponent*> order;
   for (auto& c : components_) {

@@ -175,6 +175,22 @@ TEST(Scheduler, HandedOverComponentJoinsAtATickBoundary) {
   EXPECT_EQ(journal.back(), "stop a");  // b started last, so it stopped first
 }
 
+TEST(Scheduler, AComponentHandedOverJustBeforeAStopStillJoinsAndIsStopped) {
+  Bus bus;
+  EventLog log;
+  log.keep_in_memory();
+  std::vector<std::string> journal;
+  Scheduler scheduler(sim(10, 0), bus, log);
+  scheduler.add(slot("a", Stage::Sense, std::make_shared<Probe>("a", journal)));
+  scheduler.tick_once();
+  scheduler.hand_over(slot("late", Stage::Act, std::make_shared<Probe>("late", journal)));
+  scheduler.request_stop();
+  EXPECT_EQ(scheduler.run(), 1u);  // no tick after the stop
+  EXPECT_THAT(journal, ::testing::ElementsAre("start a", "tick a 0", "start late", "stop late", "stop a"));
+  ASSERT_FALSE(log.events().empty());
+  EXPECT_EQ(log.events().back().type, "component_joined");
+}
+
 TEST(Scheduler, StopRequestEndsTheRunAfterTheCurrentTick) {
   class Stopper final : public Component {
    public:

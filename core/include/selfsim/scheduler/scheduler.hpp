@@ -58,7 +58,8 @@ class Scheduler {
   std::uint64_t run();
   // Runs exactly one tick (starting the components first if needed). For tests and tools.
   void tick_once();
-  // Stops the components in reverse order of starting (once).
+  // Stops the components in reverse order of starting (once); components handed over since the
+  // last tick join first, so they are started and stopped like the rest.
   void stop_all();
 
   // Thread- and signal-safe: the current tick finishes, then run() returns.
