@@ -6,7 +6,9 @@
 //   push_button              push at target (a button); precondition button_unlocked;
 //                            goal button_on; context: the button nearest the hand
 //   unlock_button            push at target (in its sub-context: the lock); goal
-//                            button_unlocked; context: the lock nearest the hand
+//                            button_unlocked; context: the lock nearest the hand,
+//                            answered as the button it locks (target := that lock's
+//                            locks), which is what the goal's context takes
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/segmentable_actions/library_component.hpp"
 
@@ -41,7 +43,11 @@ sa::ActionLibrary buttons_library(double radius) {
       sa::MotionSpec{.motion = "push", .target_key = "target", .target_class = "button"});
   auto unlock_button = std::make_shared<sa::MotionSegment>(
       sa::ActionSegment::Spec{
-          "unlock_button", "button_unlocked", {}, {}, std::make_shared<sa::NearestToHand>("lock", radius)},
+          "unlock_button",
+          "button_unlocked",
+          {},
+          {},
+          std::make_shared<sa::Related>(std::make_shared<sa::NearestToHand>("lock", radius), "locks")},
       sa::MotionSpec{.motion = "push", .target_key = "target", .target_class = "lock"});
   return sa::ActionLibrary{"buttons", {button_on, button_unlocked}, {push_button, unlock_button}};
 }

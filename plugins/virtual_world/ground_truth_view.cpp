@@ -7,7 +7,8 @@ namespace selfsim::world {
 
 namespace sa = segmentable_actions;
 
-GroundTruthView::GroundTruthView(const WorldFile& file, const WorldState& state) {
+GroundTruthView::GroundTruthView(const WorldFile& file, const WorldState& state, double history_s)
+    : history_(history_s) {
   if (file.buttons.size() != state.buttons.size()) {
     throw WorldError("the ground-truth world view of '" + file.path + "' was given " +
                      std::to_string(state.buttons.size()) + " buttons' state for the world file's " +
@@ -28,12 +29,13 @@ GroundTruthView::GroundTruthView(const WorldFile& file, const WorldState& state)
     o.properties.emplace("locked", Value{b.locked});
     o.properties.emplace("color", Value{b.color});
     if (!spec.locked_by.empty()) o.properties.emplace("lock_of", Value{ObjectRef{spec.locked_by}});
+    if (!spec.locks.empty()) o.properties.emplace("locks", Value{ObjectRef{spec.locks}});
     objects_.push_back(std::move(o));
   }
 }
 
 void GroundTruthView::update(const WorldState& state, const std::optional<sa::AgentState>& robot,
-                             const std::optional<sa::AgentState>& human) {
+                             const std::optional<sa::AgentState>& human, double t) {
   for (std::size_t i = 0; i < objects_.size() && i < state.buttons.size(); ++i) {
     const ButtonState& b = state.buttons[i];
     sa::WorldObject& o = objects_[i];
@@ -43,6 +45,12 @@ void GroundTruthView::update(const WorldState& state, const std::optional<sa::Ag
   }
   robot_ = robot;
   human_ = human;
+  history_.record(*this, t);
+}
+
+std::unique_ptr<const sa::WorldView> GroundTruthView::at(double t) const {
+  if (history_.size() == 0) return WorldView::at(t);
+  return history_.at(t);
 }
 
 const sa::WorldObject* GroundTruthView::find(std::string_view id) const {

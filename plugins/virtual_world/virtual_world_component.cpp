@@ -77,7 +77,7 @@ class VirtualWorldComponent final : public selfsim::Component {
     setup.provide<w::VirtualWorld>(world_, name_);
     if (with_view_) {
       view_ = std::make_shared<w::GroundTruthView>(world_->file(), world_->state());
-      view_->update(world_->state(), robot_agent(), human_agent());
+      view_->update(world_->state(), robot_agent(), human_agent(), world_->state().time);
       try {
         setup.provide<sa::WorldView>(view_);
       } catch (const selfsim::Error&) {
@@ -101,7 +101,7 @@ class VirtualWorldComponent final : public selfsim::Component {
     }
     world_->step(tick.t(), events_);
     for (auto& e : events_) tick.emit(e.type, std::move(e.payload));
-    if (view_) view_->update(world_->state(), robot_agent(), human_agent());
+    if (view_) view_->update(world_->state(), robot_agent(), human_agent(), tick.t());
     state_out_.publish(world_->state());
   }
 

@@ -83,6 +83,31 @@ TEST_F(Buttons, PushButtonIsRecognisedFromTheHumansPerspective) {
   EXPECT_FALSE(h.repertoire().condition("button_unlocked")->is_met(*sim, *h.world));  // ...because of the lock
 }
 
+TEST_F(Buttons, UnlockButtonIsRecognisedFromTheHumansPerspectiveAsAQuestionAboutTheButton) {
+  // The human's hand on the red lock: unlock_button's generator finds the lock and answers
+  // with the button it locks, which is the parameter its goal button_unlocked takes.
+  h.world->set_agent(sa::Agent::Human, sa::AgentState{{0.8, 0, 0}, {0.30, 0.10, 0.04}, std::nullopt, 0.8});
+  auto unlock = h.repertoire().segment("unlock_button");
+  const auto found = unlock->context_generator()->generate(*h.world, sa::Agent::Human);
+  ASSERT_TRUE(found.has_value());
+  ASSERT_EQ(found->parameters.size(), 1u);
+  EXPECT_EQ(found->parameters[0].first, "target");
+  EXPECT_EQ(std::get<ObjectRef>(found->parameters[0].second), ref("blue"));
+  EXPECT_NEAR(found->distance, 0.04, 1e-9);  // the hand's distance to the lock, kept
+  EXPECT_THAT(found->summary, ::testing::HasSubstr("red_lock"));
+
+  ContextTree sims;
+  ContextScope sim = sims.begin_root("sim_h1");
+  ASSERT_TRUE(unlock->context_generator()->fill(*sim, *h.world, sa::Agent::Human));
+  EXPECT_EQ(sim->get<ObjectRef>("target"), ref("blue"));
+  const auto goal = h.repertoire().condition(unlock->goal());
+  EXPECT_EQ(goal->name(), "button_unlocked");
+  EXPECT_FALSE(goal->is_met(*sim, *h.world));  // is blue unlocked? not while red_lock is on
+  h.world->object("red_lock").properties["on"] = Value{false};
+  h.world->object("blue").properties["locked"] = Value{false};
+  EXPECT_TRUE(goal->is_met(*sim, *h.world));  // the human's unlock worked
+}
+
 TEST(ButtonsRuntime, AConfiguredGoalRunsThroughTheRuntime) {
   auto world = std::make_shared<TestWorld>();
   world->add_button("blue", {0.3, 0.0, 0.0});
@@ -149,7 +174,8 @@ components:
     EXPECT_EQ(e.problems()[0],
               "no_view.yaml:4:5: component 'buttons' (actions.buttons) requires the service "
               "segmentable_actions::WorldView, which no component of this config provides "
-              "(world.virtual with world_view: true provides it)");
+              "(belief.system with world_view: true (the world as believed) or world.virtual with "
+              "world_view: true (the simulator's ground truth) provides it)");
   }
 }
 

@@ -317,6 +317,55 @@ TEST(VirtualWorldView, SharesTheButtonsAndTheAgentsAsAWorldView) {
   EXPECT_TRUE(human->base.isApprox(Eigen::Vector3d(1.16, 0.20, 0.48)));  // the shoulder end of the upper arm
 }
 
+TEST(VirtualWorldView, TheLockSaysWhichButtonItLocks) {
+  namespace sa = segmentable_actions;
+  WorldHarness h(write("buttons.yaml", buttons_world()), pointer_urdf(),
+                 {{"world_view", true}, {"robot_base", std::string("x_link")}});
+  auto view = h.services.find<sa::WorldView>();
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(view->find("red")->relation("locks"), std::optional<ObjectRef>(ObjectRef{"blue"}));
+  EXPECT_FALSE(view->find("blue")->relation("locks").has_value());
+  EXPECT_FALSE(view->find("green")->relation("locks").has_value());
+}
+
+TEST(VirtualWorldView, KeepsAHistoryAndAnswersForAPastTime) {
+  namespace sa = segmentable_actions;
+  WorldHarness h(write("buttons.yaml", buttons_world()), pointer_urdf(),
+                 {{"world_view", true}, {"robot_base", std::string("x_link")}});
+  auto view = h.services.find<sa::WorldView>();
+  ASSERT_NE(view, nullptr);
+  EXPECT_TRUE(view->keeps_history());
+  h.finger_step(kRed.x(), kRed.y(), kRed.z() + 0.02);   // tick 0, t = 0
+  h.step(9);                                            // ticks 1..9, up to t = 0.09
+  const double before = 0.095;                          // between ticks 9 and 10
+  h.finger_step(kRed.x(), kRed.y(), kRed.z() - 0.007);  // tick 10, t = 0.10: red toggles
+  h.step(5);
+  ASSERT_TRUE(view->find("red")->flag("lit"));
+
+  const auto then = view->at(before);
+  ASSERT_NE(then, nullptr);
+  EXPECT_FALSE(then->find("red")->flag("lit"));  // the latest record at or before t: tick 9
+  EXPECT_FALSE(then->find("blue")->flag("locked"));
+  ASSERT_TRUE(then->agent(sa::Agent::Robot).has_value());
+  EXPECT_NEAR(then->agent(sa::Agent::Robot)->hand.z(), kRed.z() + 0.02, 1e-6);
+  EXPECT_TRUE(then->agent(sa::Agent::Human).has_value());
+  std::vector<std::string> ids;
+  then->visit([&](const sa::WorldObject& o) { ids.push_back(o.id); });
+  EXPECT_THAT(ids, ElementsAre("blue", "green", "red"));
+
+  const auto pressed = view->at(0.10);
+  EXPECT_TRUE(pressed->find("red")->flag("lit"));
+  EXPECT_TRUE(pressed->find("blue")->flag("locked"));
+  EXPECT_NEAR(pressed->agent(sa::Agent::Robot)->hand.z(), kRed.z() - 0.007, 1e-6);
+  EXPECT_TRUE(view->at(1000.0)->find("red")->flag("lit"));    // after the last: the last
+  EXPECT_FALSE(view->at(-1000.0)->find("red")->flag("lit"));  // before the first: the oldest kept
+  // The snapshot stays as it was while the world goes on.
+  h.finger_step(kRed.x(), kRed.y(), kRed.z() + 0.03);
+  h.finger_step(kRed.x(), kRed.y(), kRed.z() - 0.007);  // red toggles back off
+  EXPECT_FALSE(view->find("red")->flag("lit"));
+  EXPECT_TRUE(pressed->find("red")->flag("lit"));
+}
+
 TEST(VirtualWorldView, RefusesAHandLinkTheRobotDoesNotHave) {
   try {
     WorldHarness h(write("buttons.yaml", buttons_world()), pointer_urdf(),

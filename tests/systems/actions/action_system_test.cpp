@@ -117,6 +117,41 @@ TEST(ProbabilisticActionGroup, ALongRunningTupleTiresAndYieldsToAnEqualCompetito
   EXPECT_LT(switches, 40);
 }
 
+TEST(ProbabilisticActionGroup, KeepsARunningTupleAgainstAnEqualCompetitorUntilItTires) {
+  // Re-drawing every tick would hand the floor over every few dozen ticks; the running
+  // tuple keeps it until its persistence bonus has worn off past the challenge margin.
+  Counter counter;
+  ProbabilisticActionGroup group("p", {.seed = 1, .persistence = 1.0, .fatigue_ticks = 200});
+  group.add("a", always(0.6), never(), counter.action("a"));
+  group.add("b", always(0.6), never(), counter.action("b"));
+  ActionTick tick;
+  for (int i = 0; i < 210; ++i) group.update(tick);
+  ASSERT_EQ(counter.order.size(), 210u);
+  for (const auto& name : counter.order) EXPECT_EQ(name, counter.order.front());
+  EXPECT_EQ(group.find(counter.order.front())->times_activated(), 1u);
+  // Tired (score 0.6 - 0.05 per 10 ticks past 200, the competitor 0.6), it yields soon after.
+  for (int i = 0; i < 60; ++i) group.update(tick);
+  EXPECT_NE(counter.order.back(), counter.order.front());
+}
+
+TEST(ProbabilisticActionGroup, ATupleWhoseTriggerFallsStopsAtOnce) {
+  Counter counter;
+  double trigger_a = 0.9;
+  ProbabilisticActionGroup group("p", {.seed = 4});
+  group.add("a", value_of(trigger_a), never(), counter.action("a"));
+  ActionTick tick;
+  for (int i = 0; i < 5; ++i) group.update(tick);
+  EXPECT_EQ(group.active_names(), std::vector<std::string>{"a"});
+  trigger_a = 0.0;
+  group.update(tick);
+  EXPECT_TRUE(group.active_names().empty());
+  EXPECT_EQ(counter.runs["a"], 5);
+}
+
+TEST(ProbabilisticActionGroup, RefusesANegativeChallengeMargin) {
+  EXPECT_THROW(ProbabilisticActionGroup("p", {.challenge_margin = -0.1}), Error);
+}
+
 TEST(ProbabilisticActionGroup, ARisingTriggerTakesOverAndADoneTupleStops) {
   Counter counter;
   double trigger_b = 0.0, done_a = 0.0;

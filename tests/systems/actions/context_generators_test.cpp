@@ -5,6 +5,7 @@
 #include "mini_domain.hpp"
 #include "selfsim/context/context_tree.hpp"
 #include "selfsim/segmentable_actions/context_generators.hpp"
+#include "selfsim/segmentable_actions/error.hpp"
 #include "selfsim/segmentable_actions/testing/test_world.hpp"
 
 namespace selfsim::segmentable_actions {
@@ -52,6 +53,23 @@ TEST(WithinReach, OnlyObjectsTheAgentCanReach) {
   EXPECT_EQ(found_target(WithinReach("button"), world, Agent::Robot), "green");
   world.object("green").position = {0.0, 0.9, 0.0};  // out of the robot's reach now
   EXPECT_EQ(found_target(WithinReach("button"), world, Agent::Robot), "blue");
+}
+
+TEST(Related, MapsTheFoundObjectThroughARelationAndKeepsTheDistance) {
+  TestWorld world;
+  table(world);
+  Related locked(std::make_shared<NearestToHand>("lock", 0.15), "locks");
+  const auto found = locked.generate(world, Agent::Human);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_EQ(std::get<ObjectRef>(found->parameters.at(0).second).id, "blue");  // the button red_lock locks
+  EXPECT_DOUBLE_EQ(found->distance, NearestToHand("lock", 0.15).generate(world, Agent::Human)->distance);
+  EXPECT_EQ(found->summary, "blue, which red_lock (lock) 0.0949 m from the human's hand locks");
+  EXPECT_EQ(locked.describe(), "what the nearest lock to the hand within 0.15 m locks");
+  EXPECT_EQ(found_target(locked, world, Agent::Robot), "none");  // no lock near the robot's hand
+  // A lock that locks nothing, or a relation the object lacks: nothing found.
+  world.add(WorldObject{"loose_lock", "lock", {0.31, 0.03, 0.05}, {}});
+  EXPECT_EQ(found_target(locked, world, Agent::Human), "none");
+  EXPECT_THROW(Related(nullptr, "locks"), SegmentableActionsError);
 }
 
 TEST(ContextGenerator, TiesAreBrokenByIdAndAnUnseenAgentFindsNothing) {

@@ -6,6 +6,7 @@
 
 #include "mini_domain.hpp"
 #include "selfsim/action_system/action_group.hpp"
+#include "selfsim/action_system/probabilistic_action_group.hpp"
 #include "selfsim/context/context_tree.hpp"
 #include "selfsim/segmentable_actions/condition_tuple.hpp"
 #include "selfsim/segmentable_actions/error.hpp"
@@ -352,6 +353,36 @@ TEST(ConditionTuple, AConditionRunsAsAnActionTupleInAnActionGroup) {
   group.update(tick);
   EXPECT_TRUE(group.active_names().empty());  // do-until: met
   EXPECT_THAT(f.world->motion_log(), ElementsAre("push red_lock", "push blue"));
+}
+
+TEST(ConditionTuple, ARunningConditionInAProbabilisticGroupIsNotCancelledByAnEqualCompetitor) {
+  // Motions that take a while: the activation runs for many ticks, and a group that
+  // re-drew every tick would cancel and restart it whenever its competitor won a draw.
+  auto repertoire = std::make_shared<Repertoire>();
+  repertoire->add(mini::library());
+  auto world = std::make_shared<TestWorld>(TestWorld::Options{.motion_ticks = 30});
+  world->add_button("blue", {0.3, 0.0, 0.0});
+  world->add_lock("red_lock", "blue", {0.3, 0.1, 0.0}, true);
+  ContextTree tree;
+  ContextScope robot = tree.begin_root("robot");
+  Executive executive{repertoire, world, world};
+  action_system::ProbabilisticActionGroup group("behaviours", {.seed = 1});
+  auto& condition = group.add(make_condition_tuple(executive, "button_on", {{"target", ref("blue")}}));
+  int idle_ticks = 0;
+  group.add("idle", action_system::always(0.9), action_system::never(),
+            std::make_unique<action_system::FunctionAction>([&](const action_system::ActionTick&) { ++idle_ticks; }));
+  action_system::ActionTick tick{0, 0.01, &*robot};
+  for (int i = 0; i < 1000 && !world->object("blue").flag("lit"); ++i) {
+    group.update(tick);
+    executive.tick();
+    world->tick();
+    ++tick.index;
+  }
+  EXPECT_TRUE(world->object("blue").flag("lit"));
+  EXPECT_EQ(condition.times_activated(), 1u);  // never cancelled and restarted
+  EXPECT_THAT(world->motion_log(), ElementsAre("push red_lock", "push blue"));
+  group.update(tick);
+  EXPECT_EQ(group.active_names(), std::vector<std::string>{"idle"});  // met: the condition stops
 }
 
 }  // namespace

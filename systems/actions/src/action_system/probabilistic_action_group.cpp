@@ -16,6 +16,9 @@ ProbabilisticActionGroup::ProbabilisticActionGroup(std::string name, Probabilist
   if (!(options_.fatigue_ticks > 0.0)) {
     throw Error("probabilistic action group '" + this->name() + "': fatigue_ticks must be positive");
   }
+  if (!(options_.challenge_margin >= 0.0)) {
+    throw Error("probabilistic action group '" + this->name() + "': challenge_margin must not be negative");
+  }
 }
 
 double ProbabilisticActionGroup::uniform() {
@@ -30,26 +33,46 @@ double ProbabilisticActionGroup::score(const ActionTuple& t) const {
   return std::max(0.0, s);
 }
 
+bool ProbabilisticActionGroup::candidate(const ActionTuple& t) const {
+  return t.last_do_until() < options_.done_threshold && t.last_trigger() > options_.floor && score(t) > options_.floor;
+}
+
 void ProbabilisticActionGroup::update(const ActionTick& tick) {
   ActionTuple* running = nullptr;
   for (const auto& t : tuples_) {
     t->sample(tick, options_.trend_smoothing);
-    if (t->active()) {
-      if (t->last_do_until() >= options_.done_threshold) {
-        t->deactivate(tick);
-      } else {
-        running = t.get();
+    if (t->active()) running = t.get();
+  }
+
+  // The running tuple stops when it is done or its trigger has fallen.
+  if (running != nullptr &&
+      (running->last_do_until() >= options_.done_threshold || running->last_trigger() <= options_.floor)) {
+    running->deactivate(tick);
+    running = nullptr;
+  }
+
+  // Otherwise it keeps running unless a competitor clearly outscores it.
+  if (running != nullptr) {
+    const double held = score(*running);
+    bool challenged = false;
+    for (const auto& t : tuples_) {
+      if (t.get() != running && candidate(*t) && score(*t) > held + options_.challenge_margin) {
+        challenged = true;
+        break;
       }
+    }
+    if (!challenged) {
+      running->run(tick);
+      return;
     }
   }
 
+  // Arbitration: one draw among the candidates (the challenged running tuple included).
   std::vector<std::pair<ActionTuple*, double>> candidates;
   double total = 0.0;
   for (const auto& t : tuples_) {
-    if (t->last_do_until() >= options_.done_threshold || t->last_trigger() <= 0.0) continue;
-    const double s = score(*t);
-    if (s <= options_.floor) continue;
-    const double w = std::pow(s, options_.sharpness);
+    if (!candidate(*t)) continue;
+    const double w = std::pow(score(*t), options_.sharpness);
     candidates.emplace_back(t.get(), w);
     total += w;
   }

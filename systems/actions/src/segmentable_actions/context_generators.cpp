@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "selfsim/segmentable_actions/error.hpp"
+
 namespace selfsim::segmentable_actions {
 
 ContextGenerator::~ContextGenerator() = default;
@@ -62,7 +64,8 @@ std::optional<FoundContext> NearestToHand::generate(const WorldView& world, Agen
       best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
-                      found->id + " (" + class_ + ") " + metres(best) + " from the " + to_string(agent) + "'s hand"};
+                      found->id + " (" + class_ + ") " + metres(best) + " from the " + to_string(agent) + "'s hand",
+                      best};
 }
 
 PointedAt::PointedAt(std::string object_class, double max_angle, std::string key)
@@ -91,7 +94,8 @@ std::optional<FoundContext> PointedAt::generate(const WorldView& world, Agent ag
       best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
-                      found->id + " (" + class_ + ") pointed at by the " + to_string(agent)};
+                      found->id + " (" + class_ + ") pointed at by the " + to_string(agent),
+                      best};
 }
 
 WithinReach::WithinReach(std::string object_class, std::string key)
@@ -112,7 +116,31 @@ std::optional<FoundContext> WithinReach::generate(const WorldView& world, Agent 
       best);
   if (found == nullptr) return std::nullopt;
   return FoundContext{{{key_, Value{ObjectRef{found->id}}}},
-                      found->id + " (" + class_ + ") within the " + to_string(agent) + "'s reach"};
+                      found->id + " (" + class_ + ") within the " + to_string(agent) + "'s reach",
+                      best};
+}
+
+Related::Related(std::shared_ptr<const ContextGenerator> inner, std::string relation, std::string key)
+    : inner_(std::move(inner)), relation_(std::move(relation)), key_(std::move(key)) {
+  if (!inner_) throw SegmentableActionsError("context generator Related(" + relation_ + ") needs a generator to wrap");
+}
+
+std::string Related::describe() const { return "what the " + inner_->describe() + " " + relation_; }
+
+std::optional<FoundContext> Related::generate(const WorldView& world, Agent agent) const {
+  std::optional<FoundContext> found = inner_->generate(world, agent);
+  if (!found) return std::nullopt;
+  for (auto& [key, value] : found->parameters) {
+    if (key != key_) continue;
+    const ObjectRef* ref = std::get_if<ObjectRef>(&value);
+    const WorldObject* object = ref ? world.find(ref->id) : nullptr;
+    std::optional<ObjectRef> related = object ? object->relation(relation_) : std::nullopt;
+    if (!related) return std::nullopt;
+    found->summary = related->id + ", which " + found->summary + " " + relation_;
+    value = Value{*related};
+    return found;
+  }
+  return std::nullopt;
 }
 
 }  // namespace selfsim::segmentable_actions

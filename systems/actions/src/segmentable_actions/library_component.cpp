@@ -62,7 +62,11 @@ void ActionLibraryComponent::tick(TickContext& tick) {
     tick.emit("activation_started",
               {{"id", *goal_activation_}, {"label", system_->executive()->report(*goal_activation_).label}});
   }
-  for (const ActivationReport& report : system_->tick(tick.index())) {
+  // Every library component gets the tick's reports; the one that ticked announces them.
+  bool ticked = false;
+  const std::vector<ActivationReport> finished = system_->tick(tick.index(), &ticked);
+  if (!ticked) return;
+  for (const ActivationReport& report : finished) {
     tick.emit("activation_finished", {{"id", report.id},
                                       {"label", report.label},
                                       {"state", to_string(report.state)},

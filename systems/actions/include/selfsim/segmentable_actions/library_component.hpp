@@ -3,8 +3,9 @@
 // the repertoire and the motion registry, also when hot-added). It requires the run's
 // WorldView and MotionPort (declared services, so a config without their providers is
 // refused up front); the first library component to start binds them, and each tick the
-// executive runs, once per tick whichever library component runs first, emitting
-// activation_finished events. Optionally it activates a goal when the run starts
+// executive runs, once per tick whichever library component runs first, which emits the
+// tick's activation_finished events (once per report, however many library components
+// there are). Optionally it activates a goal when the run starts
 // (parameters `goal` and `goal_parameters`). Its destructor removes its library.
 //
 // Defined in the core so every plugin shares one vtable; a plugin derives from it and

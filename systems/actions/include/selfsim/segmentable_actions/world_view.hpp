@@ -6,11 +6,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "selfsim/component/services.hpp"
 #include "selfsim/context/value.hpp"
@@ -57,6 +60,45 @@ class WorldView {
   virtual void visit(const std::function<void(const WorldObject&)>& visit) const = 0;
   // Where an agent is; nullopt when it is not perceived.
   [[nodiscard]] virtual std::optional<AgentState> agent(Agent agent) const = 0;
+
+  // The world as it was believed at run time `t` (s): what a context generator asks when
+  // it needs the button's state when the hand arrived, not now. A view that keeps a
+  // history answers from it (the latest state at or before t); the default keeps none and
+  // answers with a copy of now, and says so in keeps_history().
+  [[nodiscard]] virtual std::unique_ptr<const WorldView> at(double t) const;
+  [[nodiscard]] virtual bool keeps_history() const { return false; }
+};
+
+// A frozen copy of a world: its objects (ascending id) and agents. What at() returns.
+class WorldSnapshot final : public WorldView {
+ public:
+  WorldSnapshot() = default;
+  // Copies every object and both agents of `world` now.
+  explicit WorldSnapshot(const WorldView& world, double t = 0.0);
+
+  double t = 0.0;                    // run time it shows (s)
+  std::vector<WorldObject> objects;  // ascending id
+  std::optional<AgentState> robot, human;
+
+  [[nodiscard]] const WorldObject* find(std::string_view id) const override;
+  void visit(const std::function<void(const WorldObject&)>& visit) const override;
+  [[nodiscard]] std::optional<AgentState> agent(Agent agent) const override;
+};
+
+// The recent past of a world, for views that keep history: record() after every update,
+// at(t) the latest snapshot at or before t (the oldest kept if t is before it; nullptr if
+// nothing was recorded). Keeps the last `span_s` seconds.
+class WorldHistory {
+ public:
+  explicit WorldHistory(double span_s = 10.0) : span_s_(span_s) {}
+  void record(const WorldView& now, double t);
+  [[nodiscard]] std::unique_ptr<const WorldView> at(double t) const;
+  [[nodiscard]] std::size_t size() const noexcept { return kept_.size(); }
+  [[nodiscard]] double span_s() const noexcept { return span_s_; }
+
+ private:
+  double span_s_;
+  std::deque<std::shared_ptr<const WorldSnapshot>> kept_;
 };
 
 }  // namespace selfsim::segmentable_actions
@@ -65,6 +107,8 @@ class WorldView {
 namespace selfsim {
 template <>
 struct ServiceProvidedBy<segmentable_actions::WorldView> {
-  static constexpr const char* text = "world.virtual with world_view: true provides it";
+  static constexpr const char* text =
+      "belief.system with world_view: true (the world as believed) or world.virtual with world_view: true "
+      "(the simulator's ground truth) provides it";
 };
 }  // namespace selfsim

@@ -25,7 +25,7 @@ WorldObject& TestWorld::add_lock(const std::string& id, const std::string& butto
   WorldObject& b = object(button);
   b.properties["lock_of"] = Value{ObjectRef{id}};
   b.properties["locked"] = Value{on};
-  return add(WorldObject{id, "lock", position, {{"on", Value{on}}}});
+  return add(WorldObject{id, "lock", position, {{"on", Value{on}}, {"locks", Value{ObjectRef{button}}}}});
 }
 
 WorldObject& TestWorld::add_door(const std::string& id, const std::string& key, const Eigen::Vector3d& position,

@@ -35,7 +35,8 @@ class TestWorld final : public WorldView, public MotionPort {
   // --- Building the world ---------------------------------------------------------
   WorldObject& add(WorldObject object);  // replaces an object of the same id
   WorldObject& add_button(const std::string& id, const Eigen::Vector3d& position, bool lit = false);
-  // A lock for `button`; on = locked.
+  // A lock for `button` (its property locks = @button; the button's lock_of = @id); on =
+  // locked.
   WorldObject& add_lock(const std::string& id, const std::string& button, const Eigen::Vector3d& position,
                         bool on = true);
   WorldObject& add_door(const std::string& id, const std::string& key, const Eigen::Vector3d& position,
