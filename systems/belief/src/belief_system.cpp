@@ -48,6 +48,9 @@ BeliefSystem::BeliefSystem(BeliefSystemOptions options, std::vector<std::unique_
     : options_(options), metrics_(std::move(metrics)) {
   if (!(options_.cull_after_s > 0.0)) throw Error("the belief system's cull_after_s must be positive");
   if (options_.history == 0) throw Error("the belief system's history must keep at least one collection");
+  if (!(options_.occlusion_radius >= 0.0) || !std::isfinite(options_.occlusion_radius)) {
+    throw Error("the belief system's occlusion_radius must be a finite number of metres, at least 0");
+  }
   if (metrics_.empty()) throw Error("the belief system needs at least one merge metric");
   for (const auto& m : metrics_) {
     if (!m) throw Error("the belief system was given an empty merge metric");
@@ -207,9 +210,36 @@ void BeliefSystem::update(std::span<const PerceptCollection> collections, double
   cull(now, events);
 }
 
+void BeliefSystem::mark_covered(double now) {
+  hands_.assign(occluders_.begin(), occluders_.end());
+  for (const auto& [id, e] : beliefs_) {
+    if (e.belief->object_class() == "hand" && e.belief->position()) hands_.push_back(*e.belief->position());
+  }
+  const double r2 = options_.occlusion_radius * options_.occlusion_radius;
+  for (auto& [id, e] : beliefs_) {
+    e.covered = false;
+    const auto& p = e.belief->position();
+    if (options_.occlusion_radius <= 0.0 || !p || e.belief->object_class() == "hand") continue;
+    for (const Eigen::Vector3d& h : hands_) {
+      if (h.allFinite() && (h.head<2>() - p->head<2>()).squaredNorm() <= r2) {
+        e.covered = true;
+        e.covered_t = now;
+        break;
+      }
+    }
+  }
+}
+
+bool BeliefSystem::covered(std::string_view id) const {
+  auto it = beliefs_.find(id);
+  return it != beliefs_.end() && it->second.covered;
+}
+
 void BeliefSystem::cull(double now, std::vector<BeliefEvent>& events) {
+  mark_covered(now);
   for (auto it = beliefs_.begin(); it != beliefs_.end();) {
-    if (now - it->second.belief->updated_t() > options_.cull_after_s) {
+    const double last = std::max(it->second.belief->updated_t(), it->second.covered_t);
+    if (now - last > options_.cull_after_s) {
       events.push_back({BeliefEvent::Kind::Culled, it->first, {}, state_of(*it->second.belief)});
       ++culled_;
       it = beliefs_.erase(it);

@@ -88,7 +88,8 @@ TEST(Cli, ValidateRefusesAnActionLibraryWithoutAWorldViewProvider) {
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_THAT(r.output, HasSubstr("no_world.yaml:3:5: component 'buttons' (actions.buttons) requires the service "
                                   "segmentable_actions::WorldView, which no component of this config provides "
-                                  "(world.virtual with world_view: true provides it)"));
+                                  "(belief.system with world_view: true (the world as believed) or world.virtual with "
+                                  "world_view: true (the simulator's ground truth) provides it)"));
   EXPECT_THAT(r.output, HasSubstr("requires the service segmentable_actions::MotionPort, which no component of this "
                                   "config provides (motor.pose_graph provides it)"));
   EXPECT_THAT(r.output, HasSubstr("2 problems found"));

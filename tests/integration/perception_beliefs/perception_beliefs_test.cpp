@@ -54,6 +54,8 @@ TEST(PerceptionBeliefs, TheDemoGivesTheExpectedBeliefEvents) {
                           "belief_changed:button_1:[\"lit\"]",                   // 1.0 s
                           "belief_changed:human_hand:[\"position\"]",            // 1.0 s
                           "belief_changed:human_hand:[\"position\"]",            // 1.1 s
+                          "belief_changed:human_hand:[\"position\"]",            // 1.6 s: withdrawn
+                          "belief_changed:human_hand:[\"position\"]",            // 1.7 s
                           "belief_culled:block_1",                               // taken away at 1.5 s
                           "belief_culled:button_1", "belief_culled:lock_1",      // camera stale
                           "belief_created:button_1", "belief_created:lock_1"));  // camera back

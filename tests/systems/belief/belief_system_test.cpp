@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "seen.hpp"
 #include "selfsim/belief_system/belief_system.hpp"
 
 using namespace selfsim;
@@ -13,15 +14,7 @@ using selfsim::perception_system::PerceptCollection;
 
 namespace {
 
-PerceptCollection seen(double t, const std::string& cls, Eigen::Vector3d p, std::string sensor = "camera") {
-  PerceptCollection c;
-  c.sensor = std::move(sensor);
-  c.t = t;
-  c.object_class = cls;
-  c.position = p;
-  c.evaluations = {{"visual", 1.0}, {cls, 1.0}};
-  return c;
-}
+using selfsim::belief_system::testing::seen;
 
 std::vector<std::string> kinds(const std::vector<BeliefEvent>& events) {
   std::vector<std::string> out;
