@@ -7,6 +7,7 @@
 // readings to a BVH file when the run stops (what `selfsim bvh export` does).
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "performer.hpp"
 #include "selfsim/config/yaml_reader.hpp"
@@ -291,6 +292,9 @@ class VirtualHuman final : public selfsim::Component {
         ParamSpec::String("robot_state", "robot.joint_state", "The robot's JointState channel, for imitate steps"),
         ParamSpec::Int("rate_divisor", 1, "Publish a suit reading every Nth tick").range(1, 1000),
         ParamSpec::Int("face_rate_divisor", 3, "Publish a face reading every Nth tick").range(1, 1000),
+        ParamSpec::Double("drop_fraction", 0.0,
+                          "Share of suit readings lost on the way, as a wireless suit loses packets (seeded)")
+            .range(0.0, 0.9),
         ParamSpec::Json(
             "body", json::object(),
             "Body proportions (m): stand_at [x, y], hip_height, torso, shoulder_half_width, neck, upper_arm, "
@@ -327,6 +331,8 @@ class VirtualHuman final : public selfsim::Component {
         robot_state_channel_(args.params.get_string("robot_state")),
         rate_divisor_(static_cast<std::uint64_t>(args.params.get_int("rate_divisor"))),
         face_divisor_(static_cast<std::uint64_t>(args.params.get_int("face_rate_divisor"))),
+        drop_fraction_(args.params.get_double("drop_fraction")),
+        losses_(args.seed ^ 0x6c6f7373ULL),
         record_path_(args.params.get_string("record_bvh")),
         stop_at_end_(args.params.get_bool("stop_at_end")),
         scenario_(vh::Scenario::load(args.params.get_string("scenario"))),
@@ -383,7 +389,12 @@ class VirtualHuman final : public selfsim::Component {
 
     if (tick.index() % rate_divisor_ == 0) {
       suit_.read(performer_->values(), reading_);
-      if (std::all_of(reading_.begin(), reading_.end(), [](double v) { return std::isfinite(v); })) {
+      // Decided after reading, so losing frames leaves the suit's noise sequence as it was.
+      const bool lost =
+          drop_fraction_ > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(losses_) < drop_fraction_;
+      if (lost) {
+        if (lost_++ % 100 == 0) tick.emit("mocap_lost", {{"total", lost_}, {"drop_fraction", drop_fraction_}});
+      } else if (std::all_of(reading_.begin(), reading_.end(), [](double v) { return std::isfinite(v); })) {
         selfsim::mocap::MocapFrame frame{tick.t(), name_, channels_, reading_};
         if (record_) record(frame.values);
         mocap_out_.post(frame);
@@ -458,6 +469,9 @@ class VirtualHuman final : public selfsim::Component {
   std::uint64_t seed_;
   std::string world_name_, channel_, face_channel_, truth_channel_, robot_state_channel_;
   std::uint64_t rate_divisor_, face_divisor_;
+  double drop_fraction_;
+  std::mt19937_64 losses_;
+  std::uint64_t lost_ = 0;
   std::string record_path_;
   bool stop_at_end_;
   vh::Scenario scenario_;

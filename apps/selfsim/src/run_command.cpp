@@ -1,4 +1,5 @@
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -41,6 +42,20 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
+// Points `param` of every infer.help component at `path` (made absolute: the config's
+// folder is not where the user typed it). A config without one is told so.
+void draw_inference(Config& config, const std::string& param, const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  bool found = false;
+  for (auto& c : config.components) {
+    if (c.type != "infer.help") continue;
+    override_param(c, param, std::filesystem::absolute(path).string());
+    found = true;
+  }
+  if (!found)
+    throw Error(option + ": the config has no infer.help component to draw (configs/button_demo.yaml has one)");
+}
+
 }  // namespace
 
 int print_problems(const std::exception& e) {
@@ -65,6 +80,7 @@ void add_run_command(CLI::App& app) {
     std::string clock;
     std::vector<std::string> plugin_paths;
     std::string control;
+    std::string pictures, video;
   };
   auto options = std::make_shared<Options>();
   cmd->add_option("CONFIG", options->config, "The YAML configuration")->required();
@@ -77,6 +93,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--plugin-path", options->plugin_paths, "Also search DIR for plugins (repeatable)");
   cmd->add_option("--control", options->control,
                   "Accept control commands (load, add, status, stop) on a Unix socket PATH, or '-' for stdin");
+  cmd->add_option("--pictures", options->pictures,
+                  "Draw each trial of the config's infer.help into DIR (its `pictures` parameter)");
+  cmd->add_option("--video", options->video, "Write a video of the config's infer.help over the run to FILE (.avi)");
   cmd->callback([options] {
     try {
       EventLog events;
@@ -87,7 +106,10 @@ void add_run_command(CLI::App& app) {
       runtime_options.seed = options->seed;
       runtime_options.duration_s = options->duration;
       if (!options->clock.empty()) runtime_options.clock = options->clock == "real" ? ClockKind::Real : ClockKind::Sim;
-      Runtime runtime(load_config(options->config), events, runtime_options);
+      Config config = load_config(options->config);
+      draw_inference(config, "pictures", options->pictures, "--pictures");
+      draw_inference(config, "video", options->video, "--video");
+      Runtime runtime(std::move(config), events, runtime_options);
       runtime.prepare();
       StopSignals signals(runtime);
       std::unique_ptr<ControlServer> control;
