@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../../support/events.hpp"
+#include "../../support/files.hpp"
 #include "selfsim/config/config.hpp"
 #include "selfsim/events/event_log.hpp"
 #include "selfsim/runtime/runtime.hpp"
@@ -20,12 +21,14 @@ using ::testing::ElementsAre;
 
 namespace {
 
-std::vector<Event> run_demo(bool harsh) {
+std::vector<Event> run_demo(bool harsh, const std::string& file = "button_demo.yaml",
+                            const std::string& recording = "") {
   EventLog log;
   log.keep_in_memory();
-  auto config = load_config(std::string(SELFSIM_SOURCE_DIR) + "/configs/button_demo.yaml");
+  auto config = load_config(std::string(SELFSIM_SOURCE_DIR) + "/configs/" + file);
   for (auto& c : config.components) {
     if (c.type == "infer.help") override_param(c, "transcript", false);
+    if (c.type == "sensor.bvh_file") override_param(c, "file", recording);
     if (harsh && c.type == "sensor.virtual_human") {
       override_param(c, "suit", {{"noise_deg", 0.6}, {"noise_m", 0.002}});  // twice the default
       override_param(c, "drop_fraction", 0.1);
@@ -147,4 +150,23 @@ TEST(ButtonDemo, TheSameOutcomesWithTwiceTheSuitNoiseAndATenthOfItsReadingsLost)
   EXPECT_FALSE(of_type(harsh, "mocap_lost").empty());
   EXPECT_EQ(outcomes(harsh), outcomes(demo()));
   EXPECT_EQ(ignored(harsh).count("wave"), 1u);
+}
+
+TEST(ButtonDemo, TheSameOutcomesWhenLeosSuitReadingsComeFromARecordingOfTheScenario) {
+  const auto dir = test_support::scratch_dir("button_demo_bvh");
+  const std::string take = (dir / "button_demo.bvh").string();
+  const std::string export_command = std::string(SELFSIM_CLI) + " bvh export " + SELFSIM_SOURCE_DIR +
+                                     "/configs/scenarios/button_demo.yaml " + take + " --seed 3 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(export_command.c_str()), 0) << export_command;
+  // Leo's suit channel is the file's; the live person's readings go where nothing reads them.
+  const auto config = load_config(std::string(SELFSIM_SOURCE_DIR) + "/configs/button_demo_bvh.yaml");
+  for (const auto& c : config.components) {
+    if (c.type != "sensor.virtual_human") continue;
+    for (const auto& p : c.params) {
+      if (p.key == "channel") EXPECT_EQ(p.value, "mocap.person");
+    }
+  }
+  const auto replay = run_demo(false, "button_demo_bvh.yaml", take);
+  EXPECT_EQ(outcomes(replay), outcomes(demo()));
+  EXPECT_EQ(ignored(replay), ignored(demo()));
 }
