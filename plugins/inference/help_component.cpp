@@ -52,8 +52,10 @@ class HelpComponent final : public selfsim::Component {
         ParamSpec::Double("retry_s", d.retry_s, "After a failed (refused) help, wait this long before retrying (s)")
             .range(0.0, 60.0),
         ParamSpec::Int("retries", d.retries, "Tries of a failed help after the first").range(0, 10),
-        ParamSpec::String("acknowledge_motion", d.acknowledge_motion, "The robot's movement acknowledging a success"),
-        ParamSpec::String("point_motion", d.point_motion, "The robot's movement pointing at what it cannot reach"),
+        ParamSpec::String("acknowledge_motion", d.acknowledge_motion,
+                          "The robot's movement acknowledging a success (\"\": none)"),
+        ParamSpec::String("point_motion", d.point_motion,
+                          "The robot's movement pointing at what it cannot reach (\"\": none)"),
         ParamSpec::Vec3("robot_base", d.robot.base, "Where the robot reaches from, in its base frame (m)"),
         ParamSpec::Double("robot_reach", d.robot.reach, "Objects farther than this from robot_base it points at (m)")
             .range(0.0, 100.0),

@@ -289,7 +289,7 @@ void Inference::start_help(Trial& trial, sa::Executive& executive, sa::MotionPor
       sa::MotionRequest request;
       request.motion = options_.acknowledge_motion;
       request.requester = "inference";
-      trial.motion_id = motions.request(request);
+      if (!request.motion.empty()) trial.motion_id = motions.request(request);  // "": a robot with no nod
       break;
     }
     case HelpStrategy::Point: {
@@ -297,7 +297,7 @@ void Inference::start_help(Trial& trial, sa::Executive& executive, sa::MotionPor
       request.motion = options_.point_motion;
       request.target = d.object;
       request.requester = "inference";
-      trial.motion_id = motions.request(request);
+      if (!request.motion.empty()) trial.motion_id = motions.request(request);
       break;
     }
     case HelpStrategy::Redo:

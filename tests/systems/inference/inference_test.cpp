@@ -174,6 +174,18 @@ TEST(Help, ASuccessIsAcknowledgedWithANodAfterTheSettleTime) {
   (void)ended;
 }
 
+TEST(Help, ARobotWithNoNodAcknowledgesWithoutAGesture) {
+  InferenceOptions options = Rig::defaults();
+  options.acknowledge_motion = "";
+  Rig rig(options);
+  rig.perform("push", kBlue);
+  rig.world->object("blue").properties["lit"] = Value{true};
+  rig.run(1.0);
+  EXPECT_THAT(rig.strategies(), ElementsAre("acknowledge"));
+  EXPECT_TRUE(rig.first("help_finished").payload["ok"].get<bool>());
+  EXPECT_TRUE(rig.gestures->gestures.empty());
+}
+
 TEST(Help, AMotionWithNoFittingContextIsIgnoredAndAGestureNoActionPerformsToo) {
   Rig rig;
   rig.perform("push", Eigen::Vector3d(0.55, 0.05, 0.10));  // pressing the air

@@ -38,12 +38,12 @@ struct InferenceOptions {
   // A chunk starting within this of a trial's end and fitting the same action on the same
   // objects continues that trial: one attempt the segmenter cut in two (s).
   double same_attempt_s = 0.3;
-  double hold_off_s = 4.0;             // after achieving preconditions, the robot leaves the rest to the person (s)
-  double retry_s = 1.0;                // after a failed help, before it is tried again (s)
-  int retries = 1;                     // tries after the first
-  std::size_t listed_candidates = 10;  // candidates and rejections an action_candidates event lists
-  std::string acknowledge_motion = "nod";
-  std::string point_motion = "point";
+  double hold_off_s = 4.0;                 // after achieving preconditions, the robot leaves the rest to the person (s)
+  double retry_s = 1.0;                    // after a failed help, before it is tried again (s)
+  int retries = 1;                         // tries after the first
+  std::size_t listed_candidates = 10;      // candidates and rejections an action_candidates event lists
+  std::string acknowledge_motion = "nod";  // "": the robot acknowledges with no gesture
+  std::string point_motion = "point";      // "": the robot has no gesture to point with
   segmentable_actions::Agent agent = segmentable_actions::Agent::Human;
   RobotReach robot;
 };
