@@ -29,11 +29,12 @@ components:
     type: motor.pose_graph
     params:
       graph: robots/leo/posegraph.yaml
+      speed: 0.6  # at most 0.67 of the limits: the guard checks the upsampler's peak (1.5x)
       play: [wave, point, reach, nod, shrug, wiggle_right_arm, wiggle_left_arm, wiggle_torso, wiggle_head,
              wiggle_right_eye_brow, wiggle_left_eye_brow, wiggle_mouth, wiggle_ears]
   - name: guard
     type: guard.collision
-    params: {world: world}
+    params: {world: world, velocity_peak_factor: 1.5}  # actuator.udp_motor's upsampler peaks at 1.5x the mean
   - name: motors
     type: actuator.udp_motor
     params: {host: 127.0.0.1, port: 9750, upsample: 4}

@@ -359,6 +359,7 @@ void UdpMotorDriver::tick(TickContext& tick) {
   const double t_now = now();
   std::optional<robot::JointState> state;
   std::optional<std::pair<std::uint64_t, motor_system::PushResult>> refused;
+  std::optional<std::pair<std::uint64_t, double>> peak_mismatch;  // sequence, the factor it was checked for
   double silent_s = 0.0;
   nlohmann::json stats;
   {
@@ -368,13 +369,21 @@ void UdpMotorDriver::tick(TickContext& tick) {
     if (commands_.has_value() && commands_.version() != command_version_) {
       command_version_ = commands_.version();
       const guard::GuardedCommand& command = *commands_.latest();
-      const motor_system::PushResult result = upsampler_->push(command, t_now, tick.dt());
-      if (result == motor_system::PushResult::Queued || result == motor_system::PushResult::Repeated) {
-        refusing_ = false;
-      } else {
+      if (command.peak_factor() < guard::kTimeLawPeakFactor - 1e-12) {
+        // Its velocity was checked for a constant speed within the tick; the upsampler's time
+        // law peaks higher, so playing it could exceed the joints' limits.
         refused_commands_++;
-        if (!refusing_) refused.emplace(command.sequence(), result);
+        if (!refusing_) peak_mismatch.emplace(command.sequence(), command.peak_factor());
         refusing_ = true;
+      } else {
+        const motor_system::PushResult result = upsampler_->push(command, t_now, tick.dt());
+        if (result == motor_system::PushResult::Queued || result == motor_system::PushResult::Repeated) {
+          refusing_ = false;
+        } else {
+          refused_commands_++;
+          if (!refusing_) refused.emplace(command.sequence(), result);
+          refusing_ = true;
+        }
       }
     }
     if (latest_state_ && state_version_ != published_state_version_) {
@@ -403,6 +412,16 @@ void UdpMotorDriver::tick(TickContext& tick) {
                     ? "it starts from a pose the robot is not at, a jump no guard checked"
                     : "it cannot be played");
     tick.emit("udp_motor_refused_command", {{"sequence", refused->first}, {"reason", reason}});
+  }
+  if (peak_mismatch) {
+    log().error(
+        "{}: refused guarded command {}: the guard checked its velocity for a time-law peak of {} times the "
+        "mean speed, but this driver's upsampler peaks at {}; set velocity_peak_factor: {} on guard.collision",
+        where(), peak_mismatch->first, peak_mismatch->second, guard::kTimeLawPeakFactor, guard::kTimeLawPeakFactor);
+    tick.emit("udp_motor_refused_command", {{"sequence", peak_mismatch->first},
+                                            {"reason", "velocity checked for a lower peak"},
+                                            {"peak_factor", peak_mismatch->second},
+                                            {"needs", guard::kTimeLawPeakFactor}});
   }
   if (!link_lost_ && silent_s > state_timeout_s_) {
     link_lost_ = true;

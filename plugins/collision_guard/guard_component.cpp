@@ -4,7 +4,9 @@
 // from the measured joint state (or, with no driver that measures, the first target,
 // checked like any pose); the world's obstacles (table, buttons, the human's hand and arm)
 // are moved into the guard every tick, and the contacts a movement asks for (a fingertip
-// on the button it pushes) are allowed only while it asks for them.
+// on the button it pushes) are allowed only while it asks for them, and never with the
+// table or the robot itself. After a refusal or a hold the stream re-syncs with the
+// measured joint state, so the robot can move on from where it is.
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -27,8 +29,16 @@ guard::GuardOptions make_options(const Params& p) {
   o.world_margin = p.get_double("world_margin");
   o.limits = p.get_string("limits") == "clamp" ? guard::LimitPolicy::Clamp : guard::LimitPolicy::Reject;
   o.check_motion = p.get_bool("check_motion");
+  o.velocity_peak_factor = p.get_double("velocity_peak_factor");
   return o;
 }
+
+// The world.virtual object no movement may ask to touch: a link in the table is a link in
+// the table, whatever the movement says.
+constexpr const char* kTable = "table";
+
+// A measured joint speed at or below this (rad/s or m/s) is at rest.
+constexpr double kAtRest = 1e-6;
 
 class GuardComponent final : public Component {
  public:
@@ -44,7 +54,11 @@ class GuardComponent final : public Component {
             .range(0.0, 0.5),
         ParamSpec::String("limits", "reject", "A target outside the joint limits: reject it or clamp it")
             .one_of({"reject", "clamp"}),
-        ParamSpec::Bool("check_motion", true, "Check the motion between consecutive targets, not only each target")};
+        ParamSpec::Bool("check_motion", true, "Check the motion between consecutive targets, not only each target"),
+        ParamSpec::Double("velocity_peak_factor", 1.0,
+                          "The actuator's time-law peak factor: a tick's mean speed may be the velocity limit "
+                          "divided by it (1: actuator.virtual_robot; 1.5: actuator.udp_motor, which refuses less)")
+            .range(1.0, 3.0)};
   }
 
   explicit GuardComponent(const ComponentArgs& args)
@@ -61,7 +75,7 @@ class GuardComponent final : public Component {
     auto cache = setup.services().get<robot::RobotModelCache>();
     model_ = cache->load(args_.robot, args_.name);
     guard_.emplace(*model_, *setup.services().get<guard::AllowedCollisionsCache>()->allowed(model_), options_);
-    static_links_ = find_static_links(*model_);
+    for (auto& link : find_static_links(*model_)) static_links_.insert(std::move(link));
     targets_ = setup.consume<motor_system::JointTargets>(targets_channel_);
     state_ = setup.consume_optional<robot::JointState>(state_channel_);
     commands_ = setup.produce<guard::GuardedCommand>(commands_channel_);
@@ -78,7 +92,8 @@ class GuardComponent final : public Component {
     seen_version_ = targets_.version();
     const motor_system::JointTargets& t = *targets_.latest();
     if (!guard_->started() && !start_stream(tick, t)) return;
-    allow_contacts(t);
+    allow_contacts(tick, t);
+    if (resync_pending_) resync(tick);
     try {
       guard::GuardDecision d = guard_->submit(t.positions, tick.dt());
       guard::GuardReport report{t.sequence, d.approved(), d.approved() ? std::string() : d.verdict.str(),
@@ -88,6 +103,7 @@ class GuardComponent final : public Component {
         payload["movement"] = t.movement;
         payload["pose"] = t.pose;
         tick.emit(guard::kGuardRejectedEvent, std::move(payload));
+        request_resync();
       }
       commands_.publish(std::move(d.command));
       reports_.publish(std::move(report));
@@ -97,11 +113,15 @@ class GuardComponent final : public Component {
                 {{"reason", "bad_target"}, {"message", e.what()}, {"sequence", t.sequence}});
       commands_.publish(guard_->hold());
       reports_.publish(guard::GuardReport{t.sequence, false, e.what(), guard_->last_safe()});
+      request_resync();
     }
   }
 
   void hold_last_safe_pose() override {
-    if (guard_ && guard_->started()) commands_.publish(guard_->hold());
+    if (guard_ && guard_->started()) {
+      commands_.publish(guard_->hold());
+      request_resync();
+    }
   }
 
  private:
@@ -137,6 +157,37 @@ class GuardComponent final : public Component {
     }
   }
 
+  // After a refusal or a hold the robot stops where the driver stops it, which need not be
+  // the last approved target (a driver that halts mid-segment, a joint that slipped). The
+  // next measured joint state that arrives after it, once it shows the robot at rest,
+  // becomes the stream's previous pose (checked like a start pose), so commands are
+  // checked from where the robot is and a producer that follows the measured pose is not
+  // refused forever against a stale target.
+  void request_resync() {
+    if (!state_.valid()) return;
+    resync_pending_ = true;
+    resync_after_version_ = state_.has_value() ? state_.version() : 0;
+  }
+
+  void resync(TickContext& tick) {
+    if (!state_.has_value() || state_.version() == resync_after_version_) return;  // nothing measured since
+    const robot::JointState& s = *state_.latest();
+    const Eigen::VectorXd& q = s.positions;
+    if (q.size() != static_cast<Eigen::Index>(model_->dof()) || !q.allFinite()) return;
+    if (s.velocities.size() == q.size() && !(s.velocities.cwiseAbs().maxCoeff() <= kAtRest)) return;  // moving
+    resync_pending_ = false;
+    const Eigen::VectorXd& last = guard_->last_safe();
+    if (q == last) return;
+    Eigen::Index joint = 0;
+    const double moved = (q - last).cwiseAbs().maxCoeff(&joint);
+    const std::string& joint_name = model_->joints()[model_->dof_joints()[static_cast<std::size_t>(joint)]].name;
+    nlohmann::json payload{{"from", "joint_state"}, {"moved", moved}, {"joint", joint_name}};
+    const guard::Verdict v = guard_->start(q);  // taken only when it passes
+    payload["accepted"] = v.ok();
+    if (!v.ok()) payload["verdict"] = v.to_json();
+    tick.emit("guard_resynced", std::move(payload));
+  }
+
   // Links whose every joint up to the root is fixed.
   static std::vector<std::string> find_static_links(const robot::RobotModel& model) {
     std::vector<std::string> out;
@@ -152,9 +203,41 @@ class GuardComponent final : public Component {
     return out;
   }
 
-  void allow_contacts(const motor_system::JointTargets& t) {
+  // Why the guard does not honour a contact a target asks for ("" when it does): only a
+  // robot link against a world object that is not the table.
+  std::string contact_refusal(const motor_system::ContactAllowance& c) const {
+    if (!model_->find_link(c.link)) return "'" + c.link + "' is not a link of the robot";
+    if (c.object == kTable) return "the table is never exempt";
+    if (model_->find_link(c.object)) return "the robot's own links are never exempt";
+    if (!guard_->has_object(c.object)) return "no world object is named '" + c.object + "'";
+    return {};
+  }
+
+  // The contacts the target asks for, restricted (contact_refusal) and logged once per
+  // movement each: guard_contact_allowed for those honoured, guard_contact_refused for the
+  // others. Links no joint moves are exempt from the world already.
+  void allow_contacts(TickContext& tick, const motor_system::JointTargets& t) {
+    if (t.movement != contact_motion_) {
+      contact_motion_ = t.movement;
+      logged_allowed_.clear();
+      logged_refused_.clear();
+    }
     std::set<std::pair<std::string, std::string>> wanted;
-    for (const auto& c : t.contacts) wanted.emplace(c.link, c.object);
+    for (const auto& c : t.contacts) {
+      std::pair<std::string, std::string> key{c.link, c.object};
+      if (std::string why = contact_refusal(c); !why.empty()) {
+        if (logged_refused_.insert(key).second) {
+          tick.emit("guard_contact_refused",
+                    {{"link", c.link}, {"object", c.object}, {"requester", t.movement}, {"reason", why}});
+        }
+        continue;
+      }
+      if (static_links_.count(c.link)) continue;
+      if (logged_allowed_.insert(key).second) {
+        tick.emit("guard_contact_allowed", {{"link", c.link}, {"object", c.object}, {"requester", t.movement}});
+      }
+      wanted.insert(std::move(key));
+    }
     for (const auto& c : allowed_) {
       if (!wanted.count(c)) guard_->disallow_contact(c.first, c.second);
     }
@@ -177,8 +260,12 @@ class GuardComponent final : public Component {
   Publisher<guard::GuardReport> reports_;
   std::uint64_t seen_version_ = 0;
   bool start_refused_ = false;
-  std::set<std::pair<std::string, std::string>> allowed_;
-  std::vector<std::string> static_links_;
+  std::set<std::pair<std::string, std::string>> allowed_;  // the contacts honoured now
+  std::string contact_motion_;                             // the movement they were logged for
+  std::set<std::pair<std::string, std::string>> logged_allowed_, logged_refused_;
+  std::set<std::string> static_links_;
+  bool resync_pending_ = false;  // a refusal or hold since the stream last matched the robot
+  std::uint64_t resync_after_version_ = 0;
 };
 
 }  // namespace

@@ -25,15 +25,22 @@ inline const char* kTinyUrdf = R"(<robot name="tiny">
     <limit lower="-1" upper="1" velocity="5" effort="1"/></joint>
 </robot>)";
 
-// A guard on the tiny robot, its stream started at q0.
+// A guard on the tiny robot, its stream started at q0, checking velocity for the upsampling
+// drivers' time law (what actuator.udp_motor and SegmentUpsampler play).
 class TinyGuard {
  public:
   explicit TinyGuard(const Eigen::VectorXd& q0)
       : model_(robot::RobotModel::parse(kTinyUrdf, "test.urdf", {})),
-        guard_(std::make_unique<guard::CollisionGuard>(model_, guard::adjacent_pairs(model_))) {
+        guard_(std::make_unique<guard::CollisionGuard>(model_, guard::adjacent_pairs(model_), upsampled())) {
     EXPECT_TRUE(guard_->start(q0).ok());
   }
   guard::GuardedCommand submit(const Eigen::VectorXd& q, double dt = 0.01) { return guard_->submit(q, dt).command; }
+
+  static guard::GuardOptions upsampled() {
+    guard::GuardOptions o;
+    o.velocity_peak_factor = guard::kTimeLawPeakFactor;
+    return o;
+  }
 
  private:
   robot::RobotModel model_;

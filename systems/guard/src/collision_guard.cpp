@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -18,6 +20,12 @@ namespace selfsim::guard {
 CollisionGuard::CollisionGuard(const robot::RobotModel& model, AllowedCollisions allowed, GuardOptions options)
     : impl_(std::make_unique<Impl>()) {
   if (!(options.margin >= 0) || !(options.world_margin >= 0)) throw GuardError("guard margins must be >= 0");
+  if (!(options.velocity_peak_factor >= 1.0) || !std::isfinite(options.velocity_peak_factor)) {
+    throw GuardError(
+        "the velocity peak factor must be a finite number >= 1 (the actuator's time law never peaks "
+        "below its mean speed), not " +
+        std::to_string(options.velocity_peak_factor));
+  }
   impl_->model = &model;
   impl_->allowed = std::move(allowed);
   impl_->options = options;
@@ -151,15 +159,18 @@ CollisionGuard::Closest CollisionGuard::closest_pair(const Eigen::Ref<const Eige
   if (!q.allFinite()) throw GuardError("closest_pair: the configuration is not finite");
   I.place(q);
   Closest best{kInf, "", ""};
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   for (const auto& p : I.pairs) {
-    const double d = I.exact(p.a, p.b);
-    if (d < best.distance) best = {d, I.infos[p.a].name, I.infos[p.b].name};
+    const std::optional<double> d = I.exact(p.a, p.b);
+    if (!d) return {kUnknown, I.infos[p.a].name, I.infos[p.b].name};
+    if (*d < best.distance) best = {*d, I.infos[p.a].name, I.infos[p.b].name};
   }
   for (auto& o : I.objects) {
     for (std::size_t a = 0; a < I.infos.size(); ++a) {
       if (o.skip[a]) continue;
-      const double d = I.exact_object(a, o);
-      if (d < best.distance) best = {d, I.infos[a].name, o.def.name};
+      const std::optional<double> d = I.exact_object(a, o);
+      if (!d) return {kUnknown, I.infos[a].name, o.def.name};
+      if (*d < best.distance) best = {*d, I.infos[a].name, o.def.name};
     }
   }
   return best;
@@ -174,8 +185,9 @@ std::vector<Contact> CollisionGuard::contacts(const Eigen::Ref<const Eigen::Vect
   std::vector<Contact> out;
   auto test = [&](std::size_t a, std::size_t b) {
     if (I.sphere_gap(a, b) >= self_margin) return;
-    const double d = I.exact(a, b);
-    if (d < self_margin) out.push_back({a, b, d});
+    // A failed query counts as a contact (its distance unknown: NaN).
+    const double d = I.exact(a, b).value_or(std::numeric_limits<double>::quiet_NaN());
+    if (!(d >= self_margin)) out.push_back({a, b, d});
   };
   if (include_allowed) {
     for (std::size_t a = 0; a < I.infos.size(); ++a) {
@@ -212,7 +224,8 @@ GuardDecision CollisionGuard::submit(const Eigen::Ref<const Eigen::VectorXd>& ta
   I.check_size(target);
   ++I.sequence;
   auto reject = [&](Verdict v) {
-    return GuardDecision{std::move(v), GuardedCommand(I.safe_q, I.safe_q, 0.0, I.sequence, true), false};
+    return GuardDecision{
+        std::move(v), GuardedCommand(I.safe_q, I.safe_q, 0.0, I.sequence, true, I.options.velocity_peak_factor), false};
   };
   if (auto v = I.nan_check(target)) return reject(*v);
   if (!std::isfinite(dt) || !(dt > 0)) {
@@ -225,18 +238,21 @@ GuardDecision CollisionGuard::submit(const Eigen::Ref<const Eigen::VectorXd>& ta
   bool clamped = false;
   if (auto v = I.limit_check(q, clamp, clamped)) return reject(*v);
   if (I.options.check_velocity) {
+    // The actuator plays the step over dt with a time law that peaks at
+    // velocity_peak_factor times the step's mean speed: the peak must keep the limit.
     const auto& vel = I.model->velocity_limits();
+    const double peak = I.options.velocity_peak_factor;
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       if (!(vel[i] > 0) || !std::isfinite(vel[i])) continue;
       const double step = q[i] - I.safe_q[i];
-      const double max_step = vel[i] * dt;
+      const double max_step = vel[i] * dt / peak;
       if (std::abs(step) > max_step * (1 + 1e-9) + 1e-12) {
         if (clamp) {
           q[i] = I.safe_q[i] + std::copysign(max_step, step);
           clamped = true;
         } else {
           const auto& name = I.model->joints()[I.model->dof_joints()[static_cast<std::size_t>(i)]].name;
-          return reject(Verdict::make_velocity(name, std::abs(step) / dt, vel[i]));
+          return reject(Verdict::make_velocity(name, peak * std::abs(step) / dt, vel[i]));
         }
       }
     }
@@ -273,12 +289,14 @@ GuardDecision CollisionGuard::submit(const Eigen::Ref<const Eigen::VectorXd>& ta
   I.safe_centres.swap(I.centres1);
   I.pair_lb.swap(self_out);
   for (std::size_t k = 0; k < I.objects.size(); ++k) I.objects[k].lb.swap(world_out[k]);
-  return GuardDecision{Verdict::make_ok(), GuardedCommand(q, std::move(previous), dt, I.sequence, false), clamped};
+  return GuardDecision{Verdict::make_ok(),
+                       GuardedCommand(q, std::move(previous), dt, I.sequence, false, I.options.velocity_peak_factor),
+                       clamped};
 }
 
 GuardedCommand CollisionGuard::hold() const {
   if (!impl_->started) throw GuardError("CollisionGuard::hold before an accepted start(q)");
-  return GuardedCommand(impl_->safe_q, impl_->safe_q, 0.0, impl_->sequence, true);
+  return GuardedCommand(impl_->safe_q, impl_->safe_q, 0.0, impl_->sequence, true, impl_->options.velocity_peak_factor);
 }
 
 const Eigen::VectorXd& CollisionGuard::last_safe() const { return impl_->safe_q; }

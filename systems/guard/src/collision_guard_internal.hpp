@@ -99,20 +99,26 @@ inline ShapeData make_hull(std::shared_ptr<const ConvexHull> hull) {
   return s;
 }
 
-// Signed distance between two convex shapes (negative: penetration depth). Where GJK and
-// EPA both fail the pair is reported in contact (distance 0): the guard errs on the safe
-// side.
-inline double signed_distance(const ShapeData& a, const btTransform& ta, const ShapeData& b, const btTransform& tb) {
+// Signed distance between two convex shapes (negative: penetration depth), or nothing when
+// Bullet gives no answer: GJK finds no distance (it fails, or says the shapes overlap) and
+// EPA finds no depth either, or the answer is not a finite number (shapes or poses far
+// outside the scale Bullet's tolerances are made for). The guard cannot tell such a pair
+// apart from a collision, so every caller that decides refuses it (query_failed); before,
+// such a pair counted as touching (distance 0), which a margin of 0 let through.
+inline std::optional<double> signed_distance(const ShapeData& a, const btTransform& ta, const ShapeData& b,
+                                             const btTransform& tb) {
   btGjkEpaSolver2::sResults r;
   const btVector3 guess = tb.getOrigin() - ta.getOrigin();
   if (btGjkEpaSolver2::Distance(a.shape.get(), ta, b.shape.get(), tb, guess, r)) {
-    return r.distance - a.core_margin - b.core_margin;
+    const double d = r.distance - a.core_margin - b.core_margin;
+    if (std::isfinite(d)) return d;
+    return std::nullopt;
   }
   btGjkEpaSolver2::sResults p;
-  if (btGjkEpaSolver2::Penetration(a.shape.get(), ta, b.shape.get(), tb, guess, p, true)) {
+  if (btGjkEpaSolver2::Penetration(a.shape.get(), ta, b.shape.get(), tb, guess, p, true) && std::isfinite(p.distance)) {
     return -std::abs(p.distance);
   }
-  return 0.0;
+  return std::nullopt;
 }
 
 // Upper bound on how far any point within `radius` of the centre c (world positions c0,
@@ -480,11 +486,12 @@ struct CollisionGuard::Impl {
   double object_gap(std::size_t a, const Object& o) const {
     return (body_centres[a] - o.def.pose * o.shape.centre).norm() - shapes[a].radius - o.shape.radius;
   }
-  double exact(std::size_t a, std::size_t b) {
+  // Nothing when the query failed (signed_distance).
+  std::optional<double> exact(std::size_t a, std::size_t b) {
     ++stats.narrow_phase;
     return signed_distance(shapes[a], body_bt[a], shapes[b], body_bt[b]);
   }
-  double exact_object(std::size_t a, const Object& o) {
+  std::optional<double> exact_object(std::size_t a, const Object& o) {
     ++stats.narrow_phase;
     return signed_distance(shapes[a], body_bt[a], o.shape, o.bt);
   }
@@ -494,6 +501,11 @@ struct CollisionGuard::Impl {
   }
   Verdict world_verdict(std::size_t a, const Object& o, double d, double s) const {
     return Verdict::make_collision(VerdictKind::WorldCollision, infos[a].name, o.def.name, d, o.margin, s);
+  }
+  // A failed distance query of body a and body b (object < 0) or world object `object`, at s.
+  Verdict failed_query_verdict(std::size_t a, std::int64_t object, std::size_t b, double s) const {
+    if (object < 0) return Verdict::make_query_failed(infos[a].name, infos[b].name, false, s);
+    return Verdict::make_query_failed(infos[a].name, objects[static_cast<std::size_t>(object)].def.name, true, s);
   }
 
   // --- NaN and limits -------------------------------------------------------------------
@@ -547,8 +559,9 @@ struct CollisionGuard::Impl {
         ++stats.pairs_skipped;
         continue;
       }
-      const double d = exact(p.a, p.b);
-      if (d < self_margin) return self_verdict(p.a, p.b, d, self_margin, 1.0);
+      const std::optional<double> d = exact(p.a, p.b);
+      if (!d) return failed_query_verdict(p.a, -1, p.b, 1.0);
+      if (*d < self_margin) return self_verdict(p.a, p.b, *d, self_margin, 1.0);
     }
     for (auto& o : objects) {
       for (std::size_t a = 0; a < infos.size(); ++a) {
@@ -557,8 +570,9 @@ struct CollisionGuard::Impl {
           ++stats.pairs_skipped;
           continue;
         }
-        const double d = exact_object(a, o);
-        if (d < o.margin) return world_verdict(a, o, d, 1.0);
+        const std::optional<double> d = exact_object(a, o);
+        if (!d) return failed_query_verdict(a, static_cast<std::int64_t>(&o - objects.data()), 0, 1.0);
+        if (*d < o.margin) return world_verdict(a, o, *d, 1.0);
       }
     }
     return Verdict::make_ok();
@@ -621,6 +635,7 @@ struct CollisionGuard::Impl {
   Verdict advance_over_active_pairs(const MotionQuery& query, std::vector<double>& target_self_pair_bounds,
                                     std::vector<std::vector<double>>& target_world_pair_bounds);
   [[nodiscard]] double next_sample_parameter() const;
+  [[nodiscard]] Verdict unconverged_verdict(std::size_t samples, double certified) const;
   const std::vector<btTransform>& place_motion_sample(double s, const MotionQuery& query);
   std::optional<Verdict> advance_active_pairs_to(double s_next, bool at_end, const std::vector<btTransform>& transforms,
                                                  std::vector<double>& target_self_pair_bounds,
@@ -628,8 +643,8 @@ struct CollisionGuard::Impl {
   std::optional<Verdict> measure_active_pair(Active& pair, double s_next, const std::vector<btTransform>& transforms);
   bool retire_if_certified(const Active& pair, std::vector<double>& target_self_pair_bounds,
                            std::vector<std::vector<double>>& target_world_pair_bounds);
-  double exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a, std::int32_t object_index,
-                        std::uint32_t b);
+  std::optional<double> exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a,
+                                       std::int32_t object_index, std::uint32_t b);
 
   void refresh_object_skips(Object& o) {
     o.skip.assign(infos.size(), 0);

@@ -142,7 +142,9 @@ std::optional<Verdict> CollisionGuard::Impl::certify_self_pair_along_motion(std:
     return std::nullopt;
   }
   if (distance_bound < m) {
-    distance_bound = exact_distance(query.start_body_transforms, a, -1, b);
+    const std::optional<double> measured = exact_distance(query.start_body_transforms, a, -1, b);
+    if (!measured) return failed_query_verdict(a, -1, b, 0.0);
+    distance_bound = *measured;
     if (distance_bound < m) return self_verdict(a, b, distance_bound, m, 0.0);
     if (distance_bound - D >= m) {
       target_bounds[pair_index] = std::max(distance_bound - e, target_sphere_gap);
@@ -182,9 +184,10 @@ std::optional<Verdict> CollisionGuard::Impl::check_self_pair_at_target(std::uint
     target_bounds[pair_index] = bound;
     return std::nullopt;
   }
-  const double d = exact_distance(bt1, a, -1, b);
-  if (d < m) return self_verdict(a, b, d, m, 1.0);
-  target_bounds[pair_index] = d;
+  const std::optional<double> d = exact_distance(bt1, a, -1, b);
+  if (!d) return failed_query_verdict(a, -1, b, 1.0);
+  if (*d < m) return self_verdict(a, b, *d, m, 1.0);
+  target_bounds[pair_index] = *d;
   return std::nullopt;
 }
 
@@ -232,7 +235,10 @@ std::optional<Verdict> CollisionGuard::Impl::certify_world_pair_along_motion(std
     return std::nullopt;
   }
   if (distance_bound < m) {
-    distance_bound = exact_distance(query.start_body_transforms, a, static_cast<std::int32_t>(object_index), 0);
+    const std::optional<double> measured =
+        exact_distance(query.start_body_transforms, a, static_cast<std::int32_t>(object_index), 0);
+    if (!measured) return failed_query_verdict(a, static_cast<std::int64_t>(object_index), 0, 0.0);
+    distance_bound = *measured;
     if (distance_bound < m) return world_verdict(a, world_object, distance_bound, 0.0);
     if (distance_bound - D >= m) {
       target_bounds[a] = std::max(distance_bound - e, target_sphere_gap);
@@ -259,9 +265,10 @@ std::optional<Verdict> CollisionGuard::Impl::check_world_pair_at_target(std::siz
     target_bounds[a] = bound;
     return std::nullopt;
   }
-  const double d = exact_distance(bt1, a, static_cast<std::int32_t>(object_index), 0);
-  if (d < m) return world_verdict(a, world_object, d, 1.0);
-  target_bounds[a] = d;
+  const std::optional<double> d = exact_distance(bt1, a, static_cast<std::int32_t>(object_index), 0);
+  if (!d) return failed_query_verdict(a, static_cast<std::int64_t>(object_index), 0, 1.0);
+  if (*d < m) return world_verdict(a, world_object, *d, 1.0);
+  target_bounds[a] = *d;
   return std::nullopt;
 }
 
@@ -271,10 +278,11 @@ Verdict CollisionGuard::Impl::advance_over_active_pairs(const MotionQuery& query
                                                         std::vector<double>& target_self_pair_bounds,
                                                         std::vector<std::vector<double>>& target_world_pair_bounds) {
   qs_scratch.resize(query.start_configuration.size());
-  int iterations = 0;
+  std::size_t samples = 0;
   while (!active.empty()) {
     double s_next = next_sample_parameter();
-    const bool at_end = s_next >= 1.0 - 1e-12 || ++iterations > 100000;
+    const bool at_end = s_next >= 1.0 - 1e-12;
+    if (!at_end && ++samples > options.max_motion_samples) return unconverged_verdict(samples - 1, s_next);
     const std::vector<btTransform>* transforms = &bt1;
     if (at_end) {
       s_next = 1.0;
@@ -288,6 +296,24 @@ Verdict CollisionGuard::Impl::advance_over_active_pairs(const MotionQuery& query
     }
   }
   return Verdict::make_ok();
+}
+
+// The motion check gave up (max_motion_samples intermediate samples, the segment not yet
+// certified): the part not checked is refused, never approved. Names the pair holding the
+// advancement back (the smallest advancement limit) and how far the motion is certified
+// (`certified`: every active pair is known clear up to there).
+Verdict CollisionGuard::Impl::unconverged_verdict(std::size_t samples, double certified) const {
+  const Active* slowest = &active.front();
+  for (const auto& pair : active) {
+    if (pair.advancement_limit() < slowest->advancement_limit()) slowest = &pair;
+  }
+  const double count = static_cast<double>(samples);
+  if (slowest->object < 0) {
+    const SelfPair& pair = pairs[slowest->index];
+    return Verdict::make_motion_unconverged(infos[pair.a].name, infos[pair.b].name, false, count, certified);
+  }
+  return Verdict::make_motion_unconverged(
+      infos[slowest->a].name, objects[static_cast<std::size_t>(slowest->object)].def.name, true, count, certified);
 }
 
 // The next sample: the nearest point up to which some active pair is known to keep clear.
@@ -332,13 +358,14 @@ std::optional<Verdict> CollisionGuard::Impl::advance_active_pairs_to(
 std::optional<Verdict> CollisionGuard::Impl::measure_active_pair(Active& pair, double s_next,
                                                                  const std::vector<btTransform>& transforms) {
   const std::uint32_t b = pair.object < 0 ? pairs[pair.index].b : 0;
-  const double d = exact_distance(transforms, pair.a, pair.object, b);
-  if (d < pair.m) {
-    if (pair.object < 0) return self_verdict(pair.a, b, d, pair.m, s_next);
-    return world_verdict(pair.a, objects[static_cast<std::size_t>(pair.object)], d, s_next);
+  const std::optional<double> d = exact_distance(transforms, pair.a, pair.object, b);
+  if (!d) return failed_query_verdict(pair.a, pair.object, b, s_next);
+  if (*d < pair.m) {
+    if (pair.object < 0) return self_verdict(pair.a, b, *d, pair.m, s_next);
+    return world_verdict(pair.a, objects[static_cast<std::size_t>(pair.object)], *d, s_next);
   }
   pair.s = s_next;
-  pair.d = d;
+  pair.d = *d;
   return std::nullopt;
 }
 
@@ -358,9 +385,9 @@ bool CollisionGuard::Impl::retire_if_certified(const Active& pair, std::vector<d
 }
 
 // The signed distance of body a, with body transforms `transforms`, to body b (object
-// index -1) or to that world object.
-double CollisionGuard::Impl::exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a,
-                                            std::int32_t object_index, std::uint32_t b) {
+// index -1) or to that world object; nothing when the query failed (signed_distance).
+std::optional<double> CollisionGuard::Impl::exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a,
+                                                           std::int32_t object_index, std::uint32_t b) {
   ++stats.narrow_phase;
   if (object_index < 0) return signed_distance(shapes[a], transforms[a], shapes[b], transforms[b]);
   return signed_distance(shapes[a], transforms[a], objects[static_cast<std::size_t>(object_index)].shape,

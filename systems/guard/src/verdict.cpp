@@ -1,5 +1,9 @@
 #include "selfsim/guard/verdict.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
 namespace selfsim::guard {
 
 const char* to_string(VerdictKind kind) {
@@ -16,9 +20,22 @@ const char* to_string(VerdictKind kind) {
       return "self_collision";
     case VerdictKind::WorldCollision:
       return "world_collision";
+    case VerdictKind::QueryFailed:
+      return "query_failed";
+    case VerdictKind::MotionUnconverged:
+      return "motion_unconverged";
   }
   return "unknown";
 }
+
+namespace {
+std::string percent(double fraction) {
+  const double p = std::round(std::clamp(fraction, 0.0, 1.0) * 1000.0) / 10.0;
+  std::ostringstream out;
+  out << p << "%";
+  return out.str();
+}
+}  // namespace
 
 std::string Verdict::str() const {
   switch (kind) {
@@ -31,6 +48,12 @@ std::string Verdict::str() const {
     case VerdictKind::SelfCollision:
     case VerdictKind::WorldCollision:
       return std::string(to_string(kind)) + " " + body_a + " " + body_b;
+    case VerdictKind::QueryFailed:
+      return "distance query failed between " + body_a + " and " + body_b + " (at " + percent(fraction) +
+             " of the motion)";
+    case VerdictKind::MotionUnconverged:
+      return "motion check did not converge between " + body_a + " and " + body_b + " (" +
+             std::to_string(static_cast<long long>(value)) + " samples, up to " + percent(fraction) + " of the motion)";
   }
   return "unknown";
 }
@@ -62,6 +85,18 @@ nlohmann::json Verdict::to_json() const {
       j["object"] = body_b;
       j["distance"] = distance;
       j["margin"] = margin;
+      j["fraction"] = fraction;
+      break;
+    case VerdictKind::QueryFailed:
+    case VerdictKind::MotionUnconverged:
+      if (with_object) {
+        j["link"] = body_a;
+        j["object"] = body_b;
+      } else {
+        j["link_a"] = body_a;
+        j["link_b"] = body_b;
+      }
+      if (kind == VerdictKind::MotionUnconverged) j["samples"] = value;
       j["fraction"] = fraction;
       break;
   }
@@ -102,6 +137,28 @@ Verdict Verdict::make_collision(VerdictKind kind, std::string a, std::string b, 
   v.body_b = std::move(b);
   v.distance = distance;
   v.margin = margin;
+  v.fraction = fraction;
+  return v;
+}
+
+Verdict Verdict::make_query_failed(std::string a, std::string b, bool with_object, double fraction) {
+  Verdict v;
+  v.kind = VerdictKind::QueryFailed;
+  v.body_a = std::move(a);
+  v.body_b = std::move(b);
+  v.with_object = with_object;
+  v.fraction = fraction;
+  return v;
+}
+
+Verdict Verdict::make_motion_unconverged(std::string a, std::string b, bool with_object, double samples,
+                                         double fraction) {
+  Verdict v;
+  v.kind = VerdictKind::MotionUnconverged;
+  v.body_a = std::move(a);
+  v.body_b = std::move(b);
+  v.with_object = with_object;
+  v.value = samples;
   v.fraction = fraction;
   return v;
 }

@@ -269,6 +269,26 @@ TEST(UdpMotor, RefusesACommandNoGuardChainedToWhereTheRobotIs) {
   EXPECT_TRUE(server->positions() == (std::vector<double>{kStart[0], kStart[1], kStart[2]}));
 }
 
+TEST(UdpMotor, RefusesACommandWhoseVelocityWasCheckedForAConstantSpeed) {
+  // A guard configured for a driver without upsampling (velocity_peak_factor 1) approves a
+  // mean speed the upsampler's time law would exceed the limit with at its peak.
+  AppliedLog applied;
+  auto server = make_server(&applied);
+  Rig rig(server->port());
+  rig.start();
+  const auto model = robot::RobotModel::parse(test_support::kTinyUrdf, "test.urdf", {});
+  guard::CollisionGuard constant_speed(model, guard::adjacent_pairs(model));  // the default: 1
+  ASSERT_TRUE(constant_speed.start(rig.state.latest()->positions).ok());
+  const Eigen::VectorXd target = rig.state.latest()->positions + Eigen::Vector3d(0.02, 0.0, 0.0);
+  rig.commands.publish(constant_speed.submit(target, 0.01).command);
+  rig.ticks(10);
+  const auto refused = rig.events("udp_motor_refused_command");
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].payload["reason"], "velocity checked for a lower peak");
+  EXPECT_EQ(refused[0].payload["needs"], guard::kTimeLawPeakFactor);
+  EXPECT_TRUE(applied.copy().empty());
+}
+
 TEST(UdpMotor, HoldKeepsSendingTheLastPoint) {
   AppliedLog applied;
   auto server = make_server(&applied);

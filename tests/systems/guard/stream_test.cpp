@@ -13,8 +13,12 @@ using guard_test::leo;
 
 namespace {
 
-// A smooth random walk within the limits, at most `speed` (fraction of each joint's
-// velocity limit) per tick.
+// The walkers' step per tick, as a fraction of each joint's velocity limit times dt: 90% of
+// what the guard allows (the limit over the actuator's time-law peak factor).
+constexpr double kWalk = 0.9 / kTimeLawPeakFactor;
+
+// A smooth random walk within the limits, at most kWalk of each joint's velocity limit
+// per tick.
 std::vector<Eigen::VectorXd> random_walk(std::size_t ticks, double dt, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -29,7 +33,7 @@ std::vector<Eigen::VectorXd> random_walk(std::size_t ticks, double dt, std::uint
       for (Eigen::Index i = 0; i < q.size(); ++i) goal[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
     }
     for (Eigen::Index i = 0; i < q.size(); ++i) {
-      const double step = std::clamp(goal[i] - q[i], -0.9 * vel[i] * dt, 0.9 * vel[i] * dt);
+      const double step = std::clamp(goal[i] - q[i], -kWalk * vel[i] * dt, kWalk * vel[i] * dt);
       q[i] += step;
     }
     out.push_back(q);
@@ -60,7 +64,7 @@ TEST(GuardStream, NeverMissesWhatAFreshCheckFinds) {
     const Eigen::VectorXd prev = stream.last_safe();
     Eigen::VectorXd target = prev;
     for (Eigen::Index i = 0; i < target.size(); ++i) {
-      target[i] += std::clamp(goal[i] - prev[i], -0.9 * vel[i] * dt, 0.9 * vel[i] * dt);
+      target[i] += std::clamp(goal[i] - prev[i], -kWalk * vel[i] * dt, kWalk * vel[i] * dt);
     }
     const GuardDecision d = stream.submit(target, dt);
     const Verdict pose = fresh.check_pose(target);
@@ -173,7 +177,7 @@ TEST(GuardStream, OneJointAtATimeNeverMisses) {
     }
     ++ticks_on_joint;
     Eigen::VectorXd target = prev;
-    target[joint] += std::clamp(goal[joint] - prev[joint], -0.9 * vel[joint] * dt, 0.9 * vel[joint] * dt);
+    target[joint] += std::clamp(goal[joint] - prev[joint], -kWalk * vel[joint] * dt, kWalk * vel[joint] * dt);
     const GuardDecision d = stream.submit(target, dt);
     expect_sound(fresh, prev, target, d, t);
     if (d.approved()) {
@@ -206,7 +210,7 @@ TEST(GuardStream, CreepingUpToContactNeverMisses) {
     }
   };
   Eigen::VectorXd goal = colliding_goal();
-  double fraction = 0.9;
+  double fraction = kWalk;
   std::size_t approved = 0, rejected = 0, near_contact = 0;
   for (int t = 0; t < 2000; ++t) {
     const Eigen::VectorXd prev = stream.last_safe();
@@ -226,15 +230,15 @@ TEST(GuardStream, CreepingUpToContactNeverMisses) {
       ++rejected;
       EXPECT_EQ(d.verdict.kind, VerdictKind::SelfCollision) << d.verdict.str();
       fraction /= 2;
-      if (fraction < 0.9 / 256) {
-        fraction = 0.9;
+      if (fraction < kWalk / 256) {
+        fraction = kWalk;
         // Back off toward the neutral pose for a while, then another colliding goal.
         goal = leo().neutral_configuration();
         for (int k = 0; k < 30; ++k) {
           const Eigen::VectorXd p = stream.last_safe();
           Eigen::VectorXd q = p;
           for (Eigen::Index i = 0; i < q.size(); ++i) {
-            q[i] += std::clamp(goal[i] - p[i], -0.9 * vel[i] * dt, 0.9 * vel[i] * dt);
+            q[i] += std::clamp(goal[i] - p[i], -kWalk * vel[i] * dt, kWalk * vel[i] * dt);
           }
           const GuardDecision back = stream.submit(q, dt);
           expect_sound(fresh, p, q, back, t);
@@ -285,7 +289,7 @@ TEST(GuardStream, ObstacleMovedBetweenCommandsNeverMisses) {
     const Eigen::VectorXd prev = stream.last_safe();
     Eigen::VectorXd target = prev;
     for (Eigen::Index i = 0; i < target.size(); ++i) {
-      target[i] += std::clamp(goal[i] - prev[i], -0.9 * vel[i] * dt, 0.9 * vel[i] * dt);
+      target[i] += std::clamp(goal[i] - prev[i], -kWalk * vel[i] * dt, kWalk * vel[i] * dt);
     }
     const GuardDecision d = stream.submit(target, dt);
     expect_sound(fresh, prev, target, d, t);

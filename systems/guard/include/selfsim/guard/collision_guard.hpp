@@ -12,7 +12,10 @@
 // Checks, in this order, for each submitted target:
 //   1. every entry finite (else `nan JOINT`);
 //   2. position limits (mimic joints included), rejected or clamped (LimitPolicy);
-//   3. velocity limits: |target - previous| <= velocity * dt, rejected or clamped;
+//   3. velocity limits: |target - previous| <= velocity * dt / velocity_peak_factor,
+//      rejected or clamped. The actuator plays each step over dt with a time law whose
+//      speed peaks above the step's mean (the drivers' upsampler: kTimeLawPeakFactor, 1.5
+//      times, guarded_command.hpp), so the peak, not the mean, must keep the URDF limit;
 //   4. the motion from the previous approved target to the new one, including the new
 //      target itself: self-collision and collision with world objects.
 //
@@ -33,7 +36,14 @@
 // measures the exact distance there; below m is a collision at s'. The endpoint is always
 // measured or certified to be at least m away. tol is GuardOptions::motion_tolerance
 // (default m / 2, and 0.1 mm when m is 0), so along the whole motion no pair comes
-// closer than m - tol and every sampled pose keeps m.
+// closer than m - tol and every sampled pose keeps m. A check that needs more than
+// GuardOptions::max_motion_samples intermediate samples refuses the motion
+// (motion_unconverged, naming the pair that held it back): the part it did not reach is
+// never approved.
+//
+// Failed queries. Where Bullet's distance query gives no answer for a pair (GJK finds no
+// distance and EPA no depth, or a non-finite one), the guard cannot tell the pair is
+// apart: the pose or motion is refused (query_failed, naming the pair), at any margin.
 //
 // Pair-relative sweep bound. The distance of A and B does not change when both move
 // rigidly together, so for a self pair only the joints below their lowest common ancestor
@@ -102,9 +112,13 @@ struct GuardOptions {
   double margin = 0.005;       // m, between two links
   double world_margin = 0.02;  // m, default for world objects that give none
   LimitPolicy limits = LimitPolicy::Reject;
-  bool check_velocity = true;                              // velocity limits over dt (submit only)
-  bool check_motion = true;                                // the motion between consecutive targets (submit only)
-  double motion_tolerance = -1;                            // m; negative: margin / 2 (0.1 mm when the margin is 0)
+  bool check_velocity = true;  // velocity limits over dt (submit only)
+  // The actuator's time-law peak factor: the peak speed within a step over its mean. The
+  // mean step per tick is bounded by limit * dt / velocity_peak_factor (>= 1).
+  double velocity_peak_factor = 1.0;        // kTimeLawPeakFactor for an upsampling driver (actuator.udp_motor)
+  bool check_motion = true;                 // the motion between consecutive targets (submit only)
+  double motion_tolerance = -1;             // m; negative: margin / 2 (0.1 mm when the margin is 0)
+  std::size_t max_motion_samples = 100000;  // per motion check; more: refused (motion_unconverged)
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // the robot's base in the world
 };
 
@@ -179,13 +193,15 @@ class CollisionGuard {
   // check_pose(q1) plus the motion from q0 to q1 (see above). q0 should itself be safe.
   [[nodiscard]] Verdict check_motion(const Eigen::Ref<const Eigen::VectorXd>& q0,
                                      const Eigen::Ref<const Eigen::VectorXd>& q1);
-  // The smallest signed distance over every checked pair at q, and the pair.
+  // The smallest signed distance over every checked pair at q, and the pair; NaN, naming
+  // the pair, when a distance query failed (see "Failed queries").
   struct Closest {
     double distance = 0.0;
     std::string a, b;
   };
   [[nodiscard]] Closest closest_pair(const Eigen::Ref<const Eigen::VectorXd>& q);
-  // Every checked pair of robot bodies closer than `self_margin` at q (no limit check).
+  // Every checked pair of robot bodies closer than `self_margin` at q (no limit check); a
+  // pair whose distance query failed is one of them, with distance NaN.
   [[nodiscard]] std::vector<Contact> contacts(const Eigen::Ref<const Eigen::VectorXd>& q, double self_margin,
                                               bool include_allowed = false);
 
