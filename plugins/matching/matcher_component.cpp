@@ -17,12 +17,9 @@
 #include "selfsim/plugin/plugin.hpp"
 #include "selfsim/segmentation/pause_segmenter.hpp"
 
-namespace {
-
-namespace matching = selfsim::matching;
-namespace seg = selfsim::segmentation;
-using selfsim::ComponentArgs;
-using selfsim::ParamSpec;
+// The cache is a service (Services::get), matched by its type's name across plugins: it is
+// declared in a named namespace, so that no other plugin's type can share its name.
+namespace selfsim::matching_plugin {
 
 // The robot's own movements, built once per pose graph and options for every matcher of a
 // run (a run comparing two matchers builds them once).
@@ -50,6 +47,16 @@ class OwnMovementsCache {
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const matching::OwnMovements>> built_;
 };
+
+}  // namespace selfsim::matching_plugin
+
+namespace {
+
+namespace matching = selfsim::matching;
+namespace seg = selfsim::segmentation;
+using selfsim::ComponentArgs;
+using selfsim::ParamSpec;
+using selfsim::matching_plugin::OwnMovementsCache;
 
 nlohmann::json parameters_json(const selfsim::motor_system::PoseParameters& p) {
   nlohmann::json j = nlohmann::json::object();

@@ -48,7 +48,8 @@ class BvhFileSensor final : public Component {
 // sensor.bvh_stream: connects to a TCP server that sends a BVH header (HIERARCHY ...
 // Frame Time:) and then one frame per line, as motion-capture software streams.
 // Reconnects after a drop; partial lines, wrong value counts and non-numbers are
-// counted and skipped; a stall makes a sensor_stale event.
+// counted and skipped; a header that passes 1 MiB without its "Frame Time:" line is
+// counted (header_too_long) and the connection dropped; a stall makes a sensor_stale event.
 class BvhStreamSensor final : public Component {
  public:
   explicit BvhStreamSensor(const ComponentArgs& args);
@@ -67,7 +68,8 @@ class BvhStreamSensor final : public Component {
     std::uint64_t non_numbers = 0;
     std::uint64_t connects = 0;
     std::uint64_t bad_headers = 0;
-    std::uint64_t overflowed = 0;  // frames dropped, oldest first, because the tick thread fell behind
+    std::uint64_t header_too_long = 0;  // headers that passed kMaxHeaderBytes without "Frame Time:"
+    std::uint64_t overflowed = 0;       // frames dropped, oldest first, because the tick thread fell behind
   };
 
  private:

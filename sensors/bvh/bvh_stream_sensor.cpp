@@ -16,6 +16,8 @@ namespace {
 
 // Frames read but not yet published; beyond this the oldest are dropped and counted.
 constexpr std::size_t kMaxWaitingFrames = 1000;
+// A header (HIERARCHY ... "Frame Time:") longer than this (1 MiB) is not one: the connection is dropped.
+constexpr std::size_t kMaxHeaderBytes = std::size_t{1} << 20;
 
 // Connects with a timeout; returns the socket or -1.
 int connect_to(const std::string& host, int port, int timeout_ms) {
@@ -154,9 +156,21 @@ void BvhStreamSensor::serve_connection(int fd) {
             return;  // reconnect and hope for a better header
           }
         }
+        if (in_header && header.size() > kMaxHeaderBytes) break;
         continue;
       }
       handle_line(line, clip, mapping);
+    }
+    // Until "Frame Time:" everything is header, with or without newlines: bounded, or a
+    // server that never finishes its header would grow it until memory runs out.
+    if (in_header && header.size() + buffer.size() > kMaxHeaderBytes) {
+      log().error(
+          "{}: the BVH header from {}:{} passed 1 MiB without a 'Frame Time:' line, so it is not a BVH header; "
+          "dropping the connection and reconnecting",
+          name_, host_, port_);
+      std::lock_guard lock(mutex_);
+      counts_.header_too_long++;
+      return;
     }
     if (buffer.size() > (1u << 20)) {
       std::lock_guard lock(mutex_);
@@ -208,11 +222,12 @@ void BvhStreamSensor::tick(TickContext& tick) {
   }
   if (counts.partial_lines != reported_.partial_lines || counts.wrong_value_counts != reported_.wrong_value_counts ||
       counts.non_numbers != reported_.non_numbers || counts.bad_headers != reported_.bad_headers ||
-      counts.overflowed != reported_.overflowed) {
+      counts.overflowed != reported_.overflowed || counts.header_too_long != reported_.header_too_long) {
     tick.emit("mocap_stream_dropped", {{"partial_lines", counts.partial_lines},
                                        {"wrong_value_counts", counts.wrong_value_counts},
                                        {"non_numbers", counts.non_numbers},
                                        {"bad_headers", counts.bad_headers},
+                                       {"header_too_long", counts.header_too_long},
                                        {"overflowed", counts.overflowed}});
   }
   reported_ = counts;

@@ -1,5 +1,7 @@
 #include "selfsim/bus/bus.hpp"
 
+#include <algorithm>
+
 #include "selfsim/util/nearest.hpp"
 
 namespace selfsim {
@@ -37,6 +39,17 @@ std::vector<std::string> Bus::channel_names() const {
   std::vector<std::string> names;
   for (const auto& [name, channel] : channels_) names.push_back(name);
   return names;
+}
+
+void Bus::forget(const std::string& component) {
+  std::lock_guard lock(mutex_);
+  std::erase_if(producers_, [&](const Endpoint& e) { return e.component == component; });
+  std::erase_if(consumers_, [&](const Endpoint& e) { return e.component == component; });
+  std::erase_if(channels_, [&](const auto& entry) {
+    const auto declares = [&](const Endpoint& e) { return e.channel == entry.first; };
+    return std::none_of(producers_.begin(), producers_.end(), declares) &&
+           std::none_of(consumers_.begin(), consumers_.end(), declares);
+  });
 }
 
 void Bus::begin_tick(std::uint64_t tick) {

@@ -30,6 +30,13 @@ std::string service(const Services::Declaration& d) {
 
 }  // namespace
 
+std::string Services::service_use(const std::string& component, const std::string& component_type,
+                                  const std::string& verb, const std::string& instance) {
+  const std::string name = instance.empty() ? std::string() : " '" + instance + "'";
+  if (component.empty()) return "a shared service" + name;
+  return who(component, component_type) + " " + verb + " the service" + name;
+}
+
 void Services::install(Declaration declaration, std::shared_ptr<void> service_ptr) {
   auto& slot = services_[{declaration.type_name, declaration.instance}];
   if (slot) {

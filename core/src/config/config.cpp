@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -187,6 +188,29 @@ YAML::Node parse_yaml(const YamlReader& r, const std::string& text) {
   }
 }
 
+// yaml-cpp keeps every entry of a mapping that names a key twice, and a lookup finds only
+// the first: the second would be silently ignored. Each repeated key is a problem at the
+// repeat, naming where the key first appeared, in every mapping of the file.
+void check_duplicate_keys(YamlReader& r, const YAML::Node& node, int depth = 0) {
+  if (depth > 256) return;  // deeper than any config; aliases cannot make it loop further
+  if (node.IsSequence()) {
+    for (const auto& item : node) check_duplicate_keys(r, item, depth + 1);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, SourceLocation> first;
+  for (const auto& kv : node) {
+    if (kv.first.IsScalar()) {
+      auto [it, inserted] = first.emplace(kv.first.Scalar(), r.at(kv.first));
+      if (!inserted) {
+        r.problem(kv.first, "duplicate key '" + kv.first.Scalar() + "': it first appeared at " + it->second.str() +
+                                "; a mapping names each key once");
+      }
+    }
+    check_duplicate_keys(r, kv.second, depth + 1);
+  }
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& path) {
@@ -195,6 +219,7 @@ Config parse_config(const std::string& text, const std::string& path) {
   config.dir = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
   YamlReader r(path);
   YAML::Node root = parse_yaml(r, text);
+  check_duplicate_keys(r, root);
   if (!root.IsMap()) {
     throw InputError(SourceLocation{path, 0, 0},
                      "is not a selfsim config: expected a YAML mapping with 'components', 'scheduler' and 'plugins'");
@@ -259,7 +284,20 @@ Config parse_config(const std::string& text, const std::string& path) {
           r.problem(packages, "'robot.package_paths' must map package names to folders");
         } else {
           for (const auto& kv : packages) {
-            config.robot.package_paths[kv.first.Scalar()] = resolve_path(config.dir, kv.second.Scalar());
+            if (!kv.first.IsScalar()) {
+              r.problem(kv.first, "'robot.package_paths' must map package names to folders; a key is not a name");
+              continue;
+            }
+            const std::string name = kv.first.Scalar();
+            if (!kv.second.IsScalar() || kv.second.Scalar().empty()) {
+              r.problem(kv.second.IsDefined() && !kv.second.IsNull() ? r.at(kv.second) : r.at(kv.first),
+                        "package '" + name + "' in 'robot.package_paths' must be a folder (a string), not " +
+                            (kv.second.IsSequence() ? std::string("a list")
+                             : kv.second.IsMap()    ? std::string("a mapping")
+                                                    : std::string("empty")));
+              continue;
+            }
+            config.robot.package_paths[name] = resolve_path(config.dir, kv.second.Scalar());
           }
         }
       }
@@ -301,6 +339,7 @@ Config load_config(const std::string& path) {
 ComponentConfig parse_component(const std::string& text, const std::string& origin) {
   YamlReader r(origin);
   YAML::Node node = parse_yaml(r, text);
+  check_duplicate_keys(r, node);
   ComponentConfig c = read_component(r, node);
   if (!r.problems().empty()) throw ValidationError(r.problems());
   return c;

@@ -5,6 +5,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 
@@ -14,7 +15,9 @@ namespace selfsim {
 
 ControlServer::~ControlServer() {
   running_.store(false);
+  reading_stdin_.store(false);
   if (socket_thread_.joinable()) socket_thread_.join();
+  if (stdin_thread_.joinable()) stdin_thread_.join();
   if (listen_fd_ >= 0) {
     ::close(listen_fd_);
     ::unlink(socket_path_.c_str());
@@ -77,11 +80,41 @@ void ControlServer::serve_connection(int fd) {
 }
 
 void ControlServer::read_stdin() {
-  // stdin cannot be interrupted portably: this thread is detached and ends with the process.
-  std::thread([this] {
-    std::string line;
-    while (std::getline(std::cin, line)) std::cout << execute(line) << std::endl;
-  }).detach();
+  if (stdin_thread_.joinable()) throw Error("the control interface already reads stdin");
+  reading_stdin_.store(true);
+  stdin_thread_ = std::thread([this] { serve_stdin(); });
+}
+
+void ControlServer::serve_stdin() {
+  // stdin is read with read(2) after a poll with a timeout, never with a blocking
+  // std::getline: the destructor clears reading_stdin_ and joins this thread, which then
+  // ends within one timeout whether or not a line ever comes.
+  std::string buffer;
+  char chunk[4096];
+  while (reading_stdin_.load()) {
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 100);
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      return;
+    }
+    if (ready == 0) continue;
+    const ssize_t n = ::read(STDIN_FILENO, chunk, sizeof chunk);
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (n <= 0) break;  // stdin closed (or failed): no more commands
+    buffer.append(chunk, static_cast<std::size_t>(n));
+    std::size_t newline;
+    while ((newline = buffer.find('\n')) != std::string::npos) {
+      std::cout << execute(buffer.substr(0, newline)) << std::endl;
+      buffer.erase(0, newline + 1);
+    }
+    if (buffer.size() > (1u << 20)) {  // a line longer than 1 MiB is not a command
+      std::cout << "error a control line longer than 1 MiB is not a command; stopped reading stdin" << std::endl;
+      return;
+    }
+  }
+  // A last line without a newline, as std::getline would have read it.
+  if (!buffer.empty() && reading_stdin_.load()) std::cout << execute(buffer) << std::endl;
 }
 
 std::string ControlServer::execute(const std::string& line_in) {

@@ -86,7 +86,11 @@ std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& componen
     scheduled.component->configure(setup);
   } catch (const std::exception& e) {
     problems.push_back(component.where.str() + ": " + e.what());
-    if (joins_running) services_.forget(component.name);
+    // Nothing of a component that will not run stays behind: the channels and services it
+    // declared before it threw would refuse a fixed one ("already produces").
+    scheduled.component.reset();
+    bus_.forget(component.name);
+    services_.forget(component.name);
     return std::nullopt;
   }
   // A component joining a running system finds every service it will get already there;
@@ -95,6 +99,8 @@ std::optional<ScheduledComponent> Runtime::build(const ComponentConfig& componen
     const auto unmet = services_.requirement_errors(component.name);
     if (!unmet.empty()) {
       for (const auto& sentence : unmet) problems.push_back(component.where.str() + ": " + sentence);
+      scheduled.component.reset();
+      bus_.forget(component.name);
       services_.forget(component.name);
       return std::nullopt;
     }

@@ -30,6 +30,7 @@ MotorSystem::MotorSystem(std::shared_ptr<const PoseGraph> graph, std::shared_ptr
                      " degrees of freedom, the robot " + model_->name() + " has " + std::to_string(model_->dof()));
   }
   if (!(options_.speed > 0.0 && options_.speed <= 1.0)) throw MotorError("the Motor System's speed must be in (0, 1]");
+  if (options_.keep_finished == 0) throw MotorError("the Motor System must keep at least 1 finished request");
   current_ = graph_->poses()[graph_->rest()].configuration;
   targets_.positions = current_;
 }
@@ -69,8 +70,11 @@ std::uint64_t MotorSystem::reject(PlayRequest request, std::string reason) {
 
 PlayStatus MotorSystem::status(std::uint64_t id) const {
   auto it = entries_.find(id);
-  if (it == entries_.end()) return {PlayState::Failed, "unknown motion id " + std::to_string(id)};
-  return it->second.status;
+  if (it != entries_.end()) return it->second.status;
+  if (id == 0 || id >= next_id_) return {PlayState::Failed, "unknown motion id " + std::to_string(id)};
+  return {PlayState::Failed, "motion id " + std::to_string(id) + " is forgotten: it finished before the last " +
+                                 std::to_string(options_.keep_finished) +
+                                 " finished requests, which are all the Motor System keeps"};
 }
 
 void MotorSystem::cancel(std::uint64_t id) {
@@ -93,6 +97,13 @@ void MotorSystem::finish(std::uint64_t id, PlayState state, std::string reason) 
   events_.push_back(PlayEvent{state == PlayState::Succeeded ? PlayEvent::Kind::Finished : PlayEvent::Kind::Failed, id,
                               entry.request.name, std::move(reason), entry.request.requester});
   if (id == playing_) playing_ = 0;
+  // Each request finishes once (a refusal that arrives after it succeeded changes its
+  // status in place); the oldest finished ones beyond keep_finished are forgotten.
+  finished_.push_back(id);
+  while (finished_.size() > options_.keep_finished) {
+    entries_.erase(finished_.front());
+    finished_.pop_front();
+  }
 }
 
 void MotorSystem::start_next() {

@@ -53,3 +53,32 @@ TEST(Bus, WiringErrorsNameConsumerAndSuggestProducedChannel) {
             "component 'mapper' consumes channel 'joint_stat', but no component produces it "
             "(did you mean 'joint_state'?)");
 }
+
+namespace {
+// Two plugins may each have a "(anonymous namespace)::Reading": the same mangled name, so the
+// bus, which matches types by name, would cast one into the other.
+struct Reading {
+  double value = 0;
+};
+}  // namespace
+
+TEST(Bus, ATypeInAnAnonymousNamespaceIsRefusedOnEitherEnd) {
+  Bus bus;
+  try {
+    (void)bus.produce<Reading>("sensor", "reading");
+    FAIL() << "an anonymous-namespace type was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("component 'sensor' produces channel 'reading' with the type "
+                                               "(anonymous namespace)::Reading, which is declared in an anonymous "
+                                               "namespace; declare it in a named namespace"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("two plugins' anonymous-namespace types of the same name would be "
+                                               "confused with each other"));
+  }
+  EXPECT_THAT([&] { (void)bus.consume<std::vector<Reading>>("percept", "readings"); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr(
+                  "component 'percept' consumes channel 'readings' with the type std::vector<(anonymous "
+                  "namespace)::Reading")));
+  EXPECT_TRUE(bus.channel_names().empty());  // nothing was declared
+  EXPECT_TRUE(bus.producers().empty());
+  EXPECT_TRUE(bus.consumers().empty());
+}

@@ -128,6 +128,57 @@ TEST(Config, EveryMistakeOfTheFileIsReportedWithItsLocation) {
   }
 }
 
+TEST(Config, ADuplicateKeyIsAnErrorNamingWhereItFirstAppeared) {
+  // yaml-cpp keeps both and a lookup finds the first: the second seed would be ignored.
+  try {
+    (void)parse_config(
+        "seed: 1\n"
+        "scheduler: {rate_hz: 10}\n"
+        "seed: 2\n"
+        "components:\n"
+        "  - {type: sensor.example_sine, params: {hz: 1, hz: 2}}\n",
+        "dup.yaml");
+    FAIL() << "duplicate keys were accepted";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 2u) << e.what();
+    EXPECT_EQ(e.problems()[0],
+              "dup.yaml:3:1: duplicate key 'seed': it first appeared at dup.yaml:1:1; a mapping names each key once");
+    EXPECT_EQ(e.problems()[1],
+              "dup.yaml:5:49: duplicate key 'hz': it first appeared at dup.yaml:5:42; a mapping names each key once");
+  }
+  // A component added over the control interface too.
+  try {
+    (void)parse_component("{name: a, type: sensor.example_sine, name: b}", "control");
+    FAIL() << "a duplicate key was accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_THAT(e.problems(), ::testing::ElementsAre("control:1:38: duplicate key 'name': it first appeared at "
+                                                     "control:1:2; a mapping names each key once"));
+  }
+}
+
+TEST(Config, APackagePathThatIsNotAFolderIsAnError) {
+  try {
+    (void)parse_config(
+        "robot:\n"
+        "  package_paths:\n"
+        "    leo: [robots, leo]\n"
+        "    arm: {dir: robots}\n"
+        "    none:\n"
+        "    good: robots/good\n",
+        "packages.yaml");
+    FAIL() << "package paths that are not folders were accepted";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 3u) << e.what();
+    EXPECT_EQ(e.problems()[0],
+              "packages.yaml:3:10: package 'leo' in 'robot.package_paths' must be a folder (a string), not a list");
+    EXPECT_EQ(e.problems()[1],
+              "packages.yaml:4:10: package 'arm' in 'robot.package_paths' must be a folder (a string), not a "
+              "mapping");
+    EXPECT_EQ(e.problems()[2],
+              "packages.yaml:5:5: package 'none' in 'robot.package_paths' must be a folder (a string), not empty");
+  }
+}
+
 TEST(Config, BadSchedulerValuesAreNamed) {
   auto path = write_config("sched.yaml", "scheduler:\n  rate_hz: -5\n  clock: wall\n");
   std::string message = validate(path);

@@ -2,6 +2,7 @@
 // thread (the tick thread never waits on a load), the watched folder, the control socket.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -179,6 +180,49 @@ TEST(ControlServer, LoadAddStatusAndStopOverTheSocket) {
   for (const auto& e : log.events())
     joined = joined || (e.type == "component_joined" && e.payload["component"] == "counter");
   EXPECT_TRUE(joined);
+}
+
+// `selfsim run --control -`: the stdin reader is the server's own thread, and the server's
+// destructor ends and joins it even while it waits for a line that never comes. (It was a
+// detached thread that outlived the server and the runtime: a use after free at exit.)
+TEST(ControlServer, StdinReaderIsJoinedWhenTheServerIsDestroyedWhileItWaits) {
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  const int saved_stdin = ::dup(STDIN_FILENO);
+  ASSERT_GE(saved_stdin, 0);
+  ASSERT_EQ(::dup2(pipe_fds[0], STDIN_FILENO), STDIN_FILENO);
+  auto send = [&](const std::string& line) {
+    EXPECT_EQ(::write(pipe_fds[1], line.data(), line.size()), static_cast<ssize_t>(line.size()));
+  };
+
+  EventLog log;
+  Runtime runtime(real_clock_config(), log);
+  runtime.prepare();
+  auto control = std::make_unique<ControlServer>(runtime);
+  control->read_stdin();
+  send("stop\n");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!runtime.scheduler().stop_requested() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  EXPECT_TRUE(runtime.scheduler().stop_requested()) << "the stdin reader never ran 'stop'";
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the reader waits for the next line
+  const auto begin = std::chrono::steady_clock::now();
+  control.reset();  // with the write end still open
+  const double destroy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_LT(destroy_s, 2.0) << "the destructor waited for a line";
+
+  // Nothing reads stdin once the server is gone: a line sent now stays in the pipe.
+  send("status\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  int unread = -1;
+  EXPECT_EQ(::ioctl(pipe_fds[0], FIONREAD, &unread), 0);
+  EXPECT_EQ(unread, 7) << "a reader outlived its control server (and would use it after it was freed)";
+
+  ::dup2(saved_stdin, STDIN_FILENO);
+  ::close(saved_stdin);
+  ::close(pipe_fds[0]);
+  ::close(pipe_fds[1]);
 }
 
 TEST(Runtime, ComponentSeedsDifferByNameAndRunSeed) {

@@ -124,6 +124,34 @@ TEST(Services, ReadableTypeNamesAreDemangledWithoutTheSelfsimPrefix) {
   EXPECT_EQ(readable_type_name(typeid(int)), "int");
 }
 
+namespace {
+// A service type two plugins could both have: "(anonymous namespace)::Secret" is one name.
+struct Secret {};
+}  // namespace
+
+TEST(Services, ATypeInAnAnonymousNamespaceIsRefusedWhereverItIsShared) {
+  Bus bus;
+  Services services;
+  selfsim::Setup setup(bus, services, "tool", "sensor.gadget_maker");
+  const auto refused = [](const std::string& start) {
+    return ::testing::ThrowsMessage<Error>(
+        ::testing::AllOf(HasSubstr(start + " with the type (anonymous namespace)::Secret, which is declared in an "
+                                           "anonymous namespace; declare it in a named namespace"),
+                         HasSubstr("would be confused with each other")));
+  };
+  EXPECT_THAT([&] { setup.provide<Secret>(std::make_shared<Secret>(), "s"); },
+              refused("component 'tool' (sensor.gadget_maker) provides the service 's'"));
+  EXPECT_THAT([&] { (void)setup.require<Secret>(); },
+              refused("component 'tool' (sensor.gadget_maker) requires the service"));
+  EXPECT_THAT([&] { (void)setup.require_optional<Secret>(); },
+              refused("component 'tool' (sensor.gadget_maker) requires the service"));
+  EXPECT_THAT([&] { services.put<Secret>(std::make_shared<Secret>()); }, refused("a shared service"));
+  EXPECT_THAT([&] { (void)services.get<Secret>(); }, refused("a shared cache is asked for"));
+  EXPECT_TRUE(services.providers().empty());
+  EXPECT_TRUE(services.requirements().empty());
+  EXPECT_EQ(services.find<Secret>("s"), nullptr);
+}
+
 TEST(Services, ProvidersAndRequirementsAreRecordedLikeTheBusRecordsItsEndpoints) {
   Bus bus;
   Services services;

@@ -8,11 +8,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include "../../support/component_rig.hpp"
+#include "../../support/paced_line_server.hpp"
 #include "selfsim/events/event_log.hpp"
 #include "selfsim/mocap/mocap_frame.hpp"
 #include "selfsim/plugin/loader.hpp"
@@ -194,6 +196,37 @@ TEST(BvhStreamSensor, StreamedFramesMatchFilePlaybackDespiteGarbageAndADrop) {
   EXPECT_EQ(dropped->payload["partial_lines"], 1);
   EXPECT_THAT(rig.event_types(), ::testing::Contains("mocap_stream_connected"));
   EXPECT_THAT(rig.event_types(), ::testing::Contains("mocap_stream_disconnected"));
+}
+
+TEST(BvhStreamSensor, AHeaderThatNeverEndsIsDroppedAt1MiBAndTheSensorReconnects) {
+  // HIERARCHY and then joint after joint, ~2.5 MB, never a "Frame Time:" line.
+  std::vector<std::string> lines(
+      25000, "  JOINT Endless { OFFSET 1 2 3 CHANNELS 3 Zrotation Xrotation Yrotation }" + std::string(26, ' '));
+  test_support::PacedLineServer server("HIERARCHY\nROOT Hips\n{\n", lines, lines.size());
+  Rig rig("sensor.bvh_stream", {{"port", server.port()}, {"reconnect_s", 0.05}});
+  rig.rig.start();
+  std::vector<Event> events;
+  auto count = [&](const std::string& type) {
+    return std::count_if(events.begin(), events.end(), [&](const Event& e) { return e.type == type; });
+  };
+  const Event* dropped = nullptr;
+  for (std::uint64_t i = 0; i < 1000 && (dropped == nullptr || count("mocap_stream_connected") < 2); ++i) {
+    rig.tick(i, 0.01);
+    events = rig.rig.events();
+    dropped = nullptr;
+    for (const auto& e : events) {
+      if (e.type == "mocap_stream_dropped") dropped = &e;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  rig.rig.stop();
+  ASSERT_NE(dropped, nullptr) << "the endless header was never dropped";
+  EXPECT_EQ(dropped->payload["header_too_long"], 1);
+  EXPECT_EQ(dropped->payload["bad_headers"], 0);
+  // It then reconnects, as after any other drop.
+  EXPECT_THAT(rig.event_types(), ::testing::Contains("mocap_stream_disconnected"));
+  EXPECT_GE(count("mocap_stream_connected"), 2);
+  EXPECT_FALSE(rig.frames.has_value());
 }
 
 TEST(BvhStreamSensor, AServerThatIsNotThereMakesTheSensorStale) {

@@ -584,6 +584,36 @@ TEST(MotorSystem, SetCurrentOfTheWrongSizeThrows) {
   EXPECT_EQ(motor.current(), pose_q("home"));  // unchanged
 }
 
+// A long run asks for many motions: the Motor System keeps the queued and running ones
+// and the last 1024 finished ones, and says so of an older id instead of growing forever.
+TEST(MotorSystem, KeepsTheLast1024FinishedRequestsAndForgetsOlderOnesClearly) {
+  MotorSystem motor(graph(), small_arm());
+  const std::uint64_t grab = motor.request(play("grab"));  // 6 s: runs throughout
+  (void)motor.step(kDt);
+  ASSERT_EQ(motor.status(grab).state, PlayState::Running);
+  const std::uint64_t waiting = motor.request(play("lift"));  // queued behind it throughout
+  std::vector<std::uint64_t> rejected;
+  for (int i = 0; i < 1024 + 500; ++i) rejected.push_back(motor.reject(play("lift"), "rejected " + std::to_string(i)));
+  (void)motor.take_events();
+
+  EXPECT_EQ(motor.status(grab).state, PlayState::Running);
+  EXPECT_EQ(motor.status(waiting).state, PlayState::Queued);
+  const PlayStatus oldest = motor.status(rejected.front());
+  EXPECT_EQ(oldest.state, PlayState::Failed);
+  EXPECT_THAT(oldest.reason, AllOf(HasSubstr("motion id " + std::to_string(rejected.front()) + " is forgotten"),
+                                   HasSubstr("the last 1024 finished requests")));
+  EXPECT_THAT(motor.status(rejected[499]).reason, HasSubstr("is forgotten"));
+  EXPECT_EQ(motor.status(rejected[500]).reason, "rejected 500");  // the 1024 newest are kept
+  EXPECT_EQ(motor.status(rejected.back()).reason, "rejected 1523");
+  EXPECT_THAT(motor.status(rejected.back() + 1).reason, HasSubstr("unknown motion id"));
+  EXPECT_THAT(motor.status(0).reason, HasSubstr("unknown motion id 0"));
+
+  // The running and queued ones still play and finish as before.
+  for (int i = 0; i < 2000 && !motor.idle(); ++i) (void)motor.step(kDt);
+  EXPECT_EQ(motor.status(grab).state, PlayState::Succeeded);
+  EXPECT_EQ(motor.status(waiting).state, PlayState::Succeeded);
+}
+
 TEST(MotorSystem, RefusesABadSetup) {
   EXPECT_THROW(MotorSystem(nullptr, small_arm()), MotorError);
   EXPECT_THROW(MotorSystem(graph(), nullptr), MotorError);
@@ -592,6 +622,9 @@ TEST(MotorSystem, RefusesABadSetup) {
   EXPECT_THROW(MotorSystem(graph(), small_arm(), fast), MotorError);
   fast.speed = 0.0;
   EXPECT_THROW(MotorSystem(graph(), small_arm(), fast), MotorError);
+  MotorOptions forgetful;
+  forgetful.keep_finished = 0;
+  EXPECT_THROW(MotorSystem(graph(), small_arm(), forgetful), MotorError);
   // A graph read for another robot.
   const auto other = std::make_shared<const robot::RobotModel>(robot::RobotModel::parse(
       "<robot name='one'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"

@@ -3,6 +3,10 @@
 // produce and consume while being configured, so a config whose consumer has no
 // producer is refused before the first tick (Bus::wiring_errors).
 //
+// A channel's type is matched by its mangled name (so that it matches across plugins): a
+// type declared in an anonymous namespace is refused (refuse_anonymous_type), since two
+// plugins' such types may share a name.
+//
 // Threading: channels are declared from any thread (hot-added components are set up
 // off the tick thread); values are read and written on the tick thread only.
 #pragma once
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "selfsim/util/error.hpp"
+#include "selfsim/util/type_name.hpp"
 
 namespace selfsim {
 
@@ -109,6 +114,9 @@ class Bus {
 
   template <typename T>
   [[nodiscard]] Publisher<T> produce(const std::string& component, const std::string& channel) {
+    if (in_anonymous_namespace<T>()) {
+      refuse_anonymous_type(typeid(T), "component '" + component + "' produces channel '" + channel + "'");
+    }
     std::lock_guard lock(mutex_);
     for (const auto& p : producers_) {
       if (p.channel == channel) {
@@ -123,6 +131,9 @@ class Bus {
 
   template <typename T>
   [[nodiscard]] Subscriber<T> consume(const std::string& component, const std::string& channel, bool optional = false) {
+    if (in_anonymous_namespace<T>()) {
+      refuse_anonymous_type(typeid(T), "component '" + component + "' consumes channel '" + channel + "'");
+    }
     std::lock_guard lock(mutex_);
     Channel<T>* typed = channel_for<T>(component, channel);
     consumers_.push_back({component, channel, typed->type_name(), optional});
@@ -134,6 +145,10 @@ class Bus {
   [[nodiscard]] std::vector<Endpoint> producers() const;
   [[nodiscard]] std::vector<Endpoint> consumers() const;
   [[nodiscard]] std::vector<std::string> channel_names() const;
+  // Drops what a component that will not run declared (one whose build failed after it
+  // declared some channels): its producer and consumer entries, and the channels that no
+  // other component declared, so that a fixed component may declare them again.
+  void forget(const std::string& component);
 
   // Called by the scheduler at each tick boundary: clears the previous tick's events.
   void begin_tick(std::uint64_t tick);

@@ -9,6 +9,8 @@
 //   (Setup::require, Setup::require_optional). Both are recorded, as the bus records
 //   producers and consumers, so a config whose required service nobody provides is
 //   refused before the first tick (Services::requirement_errors), by `selfsim validate` too.
+//   Their types are matched by mangled name, so one declared in an anonymous namespace is
+//   refused (refuse_anonymous_type): two plugins' such types may share a name.
 // - caches made on first use (get<T>()), such as robot::RobotModelCache: shared, with no
 //   provider component.
 #pragma once
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "selfsim/util/error.hpp"
+#include "selfsim/util/type_name.hpp"
 
 namespace selfsim {
 
@@ -88,6 +91,7 @@ class Services {
   // The shared T named `instance`, default-constructed on first request (a cache).
   template <typename T>
   [[nodiscard]] std::shared_ptr<T> get(const std::string& instance = "") {
+    if (in_anonymous_namespace<T>()) refuse_anonymous_type(typeid(T), "a shared cache is asked for");
     std::lock_guard lock(mutex_);
     auto& slot = services_[key<T>(instance)];
     if (!slot) slot = std::make_shared<T>();
@@ -105,6 +109,9 @@ class Services {
   template <typename T>
   void provide(std::shared_ptr<T> service, const std::string& instance, const std::string& component,
                const std::string& component_type) {
+    if (in_anonymous_namespace<T>()) {
+      refuse_anonymous_type(typeid(T), service_use(component, component_type, "provides", instance));
+    }
     Declaration d{component, component_type, typeid(T).name(), readable_type_name(typeid(T)), instance};
     std::lock_guard lock(mutex_);
     install(std::move(d), std::move(service));
@@ -114,6 +121,9 @@ class Services {
   template <typename T>
   void require(const std::string& instance, const std::string& component, const std::string& component_type,
                bool optional) {
+    if (in_anonymous_namespace<T>()) {
+      refuse_anonymous_type(typeid(T), service_use(component, component_type, "requires", instance));
+    }
     Declaration d{component, component_type, typeid(T).name(), readable_type_name(typeid(T)), instance};
     d.optional = optional;
     d.provided_by = ServiceProvidedBy<T>::text;
@@ -145,6 +155,9 @@ class Services {
   static std::pair<std::string, std::string> key(const std::string& instance) {
     return {typeid(T).name(), instance};  // names, not type_info addresses: equal across plugins
   }
+  // "component 'a' (sensor.x) provides the service 'tool'", for refuse_anonymous_type.
+  [[nodiscard]] static std::string service_use(const std::string& component, const std::string& component_type,
+                                               const std::string& verb, const std::string& instance);
   void install(Declaration declaration, std::shared_ptr<void> service);            // mutex_ held
   [[nodiscard]] std::string unmet_sentence(const Declaration& requirement) const;  // mutex_ held
 

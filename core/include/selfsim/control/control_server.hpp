@@ -28,7 +28,9 @@ class ControlServer {
 
   // Listens on a Unix-domain socket at `path` (replacing a stale socket file). Throws selfsim::Error.
   void listen(const std::string& path);
-  // Reads commands from stdin until it closes.
+  // Reads commands from stdin on the server's thread until stdin closes or the server is
+  // destroyed (the thread polls stdin with a short timeout; the destructor joins it).
+  // Replies go to stdout. Throws selfsim::Error if the server already reads stdin.
   void read_stdin();
 
   // Runs one command line and returns its reply line (without the newline).
@@ -37,12 +39,15 @@ class ControlServer {
  private:
   void serve_socket();
   void serve_connection(int fd);
+  void serve_stdin();
 
   Runtime& runtime_;
   std::atomic<bool> running_{false};
   int listen_fd_ = -1;
   std::string socket_path_;
   std::thread socket_thread_;
+  std::atomic<bool> reading_stdin_{false};
+  std::thread stdin_thread_;
 };
 
 }  // namespace selfsim

@@ -22,7 +22,7 @@
 //   selfsim/config/config.hpp, yaml_reader.hpp
 //   selfsim/scheduler/scheduler.hpp, tick_stats.hpp
 //   selfsim/runtime/runtime.hpp, selfsim/control/control_server.hpp
-//   selfsim/util/error.hpp, nearest.hpp, selfsim/log.hpp, selfsim/version.hpp
+//   selfsim/util/error.hpp, nearest.hpp, type_name.hpp, selfsim/log.hpp, selfsim/version.hpp
 // Bump it whenever one of them changes a layout or a meaning that crosses the plugin
 // boundary. The systems' headers (systems/<name>/include) are not ABI: a plugin links the
 // system libraries it uses, which are versioned with selfsim itself, and the loader

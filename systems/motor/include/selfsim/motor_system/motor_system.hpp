@@ -3,7 +3,9 @@
 // guard to check. Requests queue in order; each has an id whose status reads Running,
 // Succeeded or Failed(reason). A target the guard refuses fails the movement playing
 // ("guard rejected: world_collision right_forearm table") and the Motor System holds the
-// pose the guard last approved; the next request starts from there.
+// pose the guard last approved; the next request starts from there. It keeps the queued
+// and running requests and the last `keep_finished` finished ones; the status of an
+// older id reads Failed("... is forgotten ...").
 //
 // Not thread-safe: the motor component calls it on the tick thread.
 #pragma once
@@ -50,6 +52,9 @@ struct PlayEvent {
 
 struct MotorOptions {
   double speed = 0.8;  // fraction of each joint's velocity limit a movement may use, (0, 1]
+  // Finished (succeeded or failed) requests whose status is kept, newest first; older ones
+  // are forgotten, so that a long run's requests do not grow without bound. At least 1.
+  std::size_t keep_finished = 1024;
 };
 
 class MotorSystem {
@@ -68,6 +73,8 @@ class MotorSystem {
   [[nodiscard]] std::uint64_t request(PlayRequest request);
   // Records a request that cannot be played (its target is unknown...): Failed(reason).
   [[nodiscard]] std::uint64_t reject(PlayRequest request, std::string reason);
+  // Failed("unknown motion id N") for an id never given, Failed("motion id N is forgotten
+  // ...") for one that finished before the last keep_finished finished requests.
   [[nodiscard]] PlayStatus status(std::uint64_t id) const;
   // Stops a running request (the robot holds where it is) or drops a queued one; it then
   // reads Failed("cancelled"). Unknown or ended ids are ignored.
@@ -102,7 +109,8 @@ class MotorSystem {
   std::shared_ptr<const robot::RobotModel> model_;
   MotorOptions options_;
   Eigen::VectorXd current_;
-  std::map<std::uint64_t, Entry> entries_;
+  std::map<std::uint64_t, Entry> entries_;  // queued, running and the last keep_finished finished
+  std::deque<std::uint64_t> finished_;      // the finished ones of entries_, oldest first
   std::deque<std::uint64_t> queue_;
   std::optional<MovementPlayer> player_;
   std::uint64_t playing_ = 0;
