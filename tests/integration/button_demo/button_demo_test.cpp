@@ -163,7 +163,9 @@ TEST(ButtonDemo, TheSameOutcomesWhenLeosSuitReadingsComeFromARecordingOfTheScena
   for (const auto& c : config.components) {
     if (c.type != "sensor.virtual_human") continue;
     for (const auto& p : c.params) {
-      if (p.key == "channel") EXPECT_EQ(p.value, "mocap.person");
+      if (p.key == "channel") {
+        EXPECT_EQ(p.value, "mocap.person");
+      }
     }
   }
   const auto replay = run_demo(false, "button_demo_bvh.yaml", take);
