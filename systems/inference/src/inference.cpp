@@ -45,7 +45,6 @@ void Inference::motion_recognized(std::uint64_t chunk, const std::string& motion
   trial.key = next_key_++;
   trial.chunk = chunk;
   trial.motion = motion;
-  trial.recognized_at = t;
   if (last_start_ && last_start_->first == chunk) trial.started_at = last_start_->second;
   if (!moving_chunk_ || *moving_chunk_ != chunk) trial.ended_at = last_motion_end_.value_or(t);
   trials_.push_back(std::move(trial));

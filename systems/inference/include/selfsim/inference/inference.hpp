@@ -86,7 +86,6 @@ class Inference {
     std::uint64_t id = 0;   // the trial's number, once an action fits it
     std::uint64_t chunk = 0;
     std::string motion;
-    double recognized_at = 0.0;
     std::optional<double> started_at;
     std::optional<double> ended_at;
     Phase phase = Phase::Recognized;
