@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -213,6 +214,65 @@ void check_duplicate_keys(YamlReader& r, const YAML::Node& node, int depth = 0) 
 
 }  // namespace
 
+namespace {
+
+void read_timeline(YamlReader& r, const YAML::Node& timeline, Config& config) {
+  if (!timeline.IsSequence()) {
+    r.problem(timeline, "'timeline' must be a list such as - {at_s: 40, load: [actions_door]}");
+    return;
+  }
+  std::set<std::string> names;
+  for (const auto& c : config.components) names.insert(c.name);
+  for (const auto& node : timeline) {
+    TimelineEntry entry;
+    entry.where = r.at(node);
+    MapReader reader(r, node, "a timeline entry", {"at_s", "load", "add"});
+    if (!reader.ok()) continue;
+    if (!reader.read("at_s", entry.at_s, "a number of seconds")) {
+      if (!reader.get("at_s")) r.problem(node, "a timeline entry needs 'at_s', the run time (s) it happens at");
+      continue;
+    }
+    if (!(entry.at_s >= 0.0 && std::isfinite(entry.at_s))) {
+      r.problem(reader.get("at_s"), "'at_s' in a timeline entry must be >= 0");
+      continue;
+    }
+    if (config.scheduler.duration_s > 0.0 && entry.at_s >= config.scheduler.duration_s) {
+      r.problem(reader.get("at_s"), "'at_s' (" + reader.get("at_s").Scalar() +
+                                        " s) is not before the end of the run (scheduler.duration_s), so it would "
+                                        "never happen");
+    }
+    std::vector<SourceLocation> where;
+    auto plugins = read_string_list(r, reader.get("load"), "'load' in a timeline entry", &where);
+    for (std::size_t i = 0; i < plugins.size(); ++i) {
+      std::string name = plugins[i];
+      if (name.find('/') != std::string::npos) name = resolve_path(config.dir, name);
+      entry.load.push_back({name, where[i]});
+    }
+    if (YAML::Node add = reader.get("add"); add && !add.IsNull()) {
+      if (!add.IsSequence()) {
+        r.problem(add, "'add' in a timeline entry must be a list of components");
+      } else {
+        for (const auto& item : add) {
+          ComponentConfig c = read_component(r, item);
+          if (!c.name.empty() && !names.insert(c.name).second) {
+            r.problem(c.where, "a second component is named '" + c.name + "'; give each a distinct 'name'");
+          }
+          entry.add.push_back(std::move(c));
+        }
+      }
+    }
+    if (entry.load.empty() && entry.add.empty()) {
+      r.problem(node, "a timeline entry must 'load' a plugin or 'add' a component (or both)");
+      continue;
+    }
+    config.timeline.push_back(std::move(entry));
+  }
+  std::stable_sort(config.timeline.begin(), config.timeline.end(),
+                   [](const TimelineEntry& a, const TimelineEntry& b) { return a.at_s < b.at_s; });
+}
+
+}  // namespace
+
 Config parse_config(const std::string& text, const std::string& path) {
   Config config;
   config.path = path;
@@ -224,7 +284,8 @@ Config parse_config(const std::string& text, const std::string& path) {
     throw InputError(SourceLocation{path, 0, 0},
                      "is not a selfsim config: expected a YAML mapping with 'components', 'scheduler' and 'plugins'");
   }
-  MapReader top(r, root, "the config", {"description", "seed", "plugins", "scheduler", "robot", "components"});
+  MapReader top(r, root, "the config",
+                {"description", "seed", "plugins", "scheduler", "robot", "components", "timeline"});
   top.read("description", config.description, "a string");
   top.read("seed", config.seed, "a non-negative integer");
 
@@ -317,6 +378,9 @@ Config parse_config(const std::string& text, const std::string& path) {
         config.components.push_back(std::move(c));
       }
     }
+  }
+  if (YAML::Node timeline = top.get("timeline"); timeline && !timeline.IsNull()) {
+    read_timeline(r, timeline, config);
   }
   if (!r.problems().empty()) throw ValidationError(r.problems());
   return config;

@@ -1,5 +1,7 @@
 #include "selfsim/runtime/runtime.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -25,6 +27,8 @@ Runtime::Runtime(Config config, EventLog& events, RuntimeOptions options)
 Runtime::~Runtime() {
   watching_.store(false);
   if (watcher_.joinable()) watcher_.join();
+  run_over_.store(true);
+  if (timeline_.joinable()) timeline_.join();
   // Components go before the services and channels they use, and those before the
   // registry entries (and libraries) that made them.
   scheduler_.reset();
@@ -137,8 +141,54 @@ void Runtime::prepare() {
       }
     }
   }
+  // A timeline's plugins must be there now; their types and the components' parameters
+  // can only be checked when they are loaded.
+  for (const auto& entry : config_.timeline) {
+    for (const auto& load : entry.load) {
+      try {
+        (void)PluginLoader::resolve(load.name, search_path_);
+      } catch (const std::exception& e) {
+        problems.push_back(load.where.str() + ": the timeline's plugin: " + e.what());
+      }
+    }
+  }
   if (!problems.empty()) throw ValidationError(std::move(problems));
   prepared_ = true;
+}
+
+std::uint64_t Runtime::tick_of(double at_s) const {
+  return static_cast<std::uint64_t>(std::ceil(at_s * config_.scheduler.rate_hz - 1e-9));
+}
+
+void Runtime::play_timeline() {
+  for (const auto& entry : config_.timeline) {
+    const std::uint64_t tick = tick_of(entry.at_s);
+    while (!run_over_.load() && scheduler_->ticks() < tick) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (run_over_.load()) break;
+    nlohmann::json loaded = nlohmann::json::array(), added = nlohmann::json::array();
+    for (const auto& load : entry.load) {
+      try {
+        loaded.push_back(hot_load(PluginLoader::resolve(load.name, search_path_)).name);
+      } catch (const std::exception& e) {
+        log().error("{}: the timeline could not load a plugin: {}", load.where.str(), e.what());
+        emit("plugin_rejected", {{"file", load.name}, {"error", e.what()}});
+      }
+    }
+    for (const auto& component : entry.add) {
+      try {
+        hot_add(component);
+        added.push_back(component.name);
+      } catch (const std::exception& e) {
+        log().error("{}: the timeline could not add component '{}': {}", component.where.str(), component.name,
+                    e.what());
+      }
+    }
+    emit("timeline_entry", {{"at_s", entry.at_s}, {"loaded", loaded}, {"added", added}});
+    scheduler_->release(tick);
+  }
+  scheduler_->release_all();
 }
 
 std::uint64_t Runtime::run() {
@@ -152,7 +202,14 @@ std::uint64_t Runtime::run() {
                        {"clock", clock},
                        {"duration_s", config_.scheduler.duration_s},
                        {"components", scheduler_->components().size()}});
+  if (!config_.timeline.empty()) {
+    for (const auto& entry : config_.timeline) scheduler_->hold_before(tick_of(entry.at_s));
+    timeline_ = std::thread([this] { play_timeline(); });
+  }
   const std::uint64_t ticks = scheduler_->run();
+  run_over_.store(true);
+  scheduler_->release_all();
+  if (timeline_.joinable()) timeline_.join();
   emit("run_finished", {{"ticks", ticks}, {"reason", scheduler_->stop_requested() ? "stopped" : "duration"}});
   events_.flush();
   return ticks;

@@ -36,9 +36,54 @@ void Scheduler::add(ScheduledComponent component) {
 }
 
 void Scheduler::hand_over(ScheduledComponent component) {
+  if (running_.load(std::memory_order_acquire) && !component.started) {
+    try {
+      component.component->start();
+      component.started = true;
+    } catch (const std::exception& e) {
+      component.start_error = e.what();
+    } catch (...) {
+      component.start_error = "a non-standard exception";
+    }
+  }
   std::lock_guard lock(hand_over_mutex_);
   handed_over_.push_back(std::move(component));
   has_handed_over_.store(true, std::memory_order_release);
+}
+
+void Scheduler::hold_before(std::uint64_t tick) {
+  if (config_.clock != ClockKind::Sim) return;
+  std::lock_guard lock(hold_mutex_);
+  holds_.insert(tick);
+  has_holds_.store(true, std::memory_order_release);
+}
+
+void Scheduler::release(std::uint64_t tick) {
+  {
+    std::lock_guard lock(hold_mutex_);
+    if (auto it = holds_.find(tick); it != holds_.end()) holds_.erase(it);
+    has_holds_.store(!holds_.empty(), std::memory_order_release);
+  }
+  hold_released_.notify_all();
+}
+
+void Scheduler::release_all() {
+  {
+    std::lock_guard lock(hold_mutex_);
+    holds_.clear();
+    has_holds_.store(false, std::memory_order_release);
+  }
+  hold_released_.notify_all();
+}
+
+void Scheduler::wait_for_holds() {
+  if (!has_holds_.load(std::memory_order_acquire)) return;
+  const std::uint64_t next = ticks();
+  std::unique_lock lock(hold_mutex_);
+  // Short waits: a stop request (a signal handler sets it) does not notify.
+  while (!stop_requested() && !holds_.empty() && *holds_.begin() <= next) {
+    hold_released_.wait_for(lock, std::chrono::milliseconds(50));
+  }
 }
 
 void Scheduler::emit(const std::string& type, nlohmann::json payload) {
@@ -70,10 +115,17 @@ void Scheduler::admit_handed_over() {
     const std::string name = c.name;
     const std::string type = c.type;
     const Stage stage = c.stage;
+    const std::string start_error = c.start_error;
     add(std::move(c));
     auto it = std::find_if(components_.begin(), components_.end(),
                            [&](const ScheduledComponent& x) { return x.name == name; });
-    if (started_) start_component(*it);
+    if (it->started) {
+      it->start_seq = next_start_seq_++;
+    } else if (!start_error.empty()) {
+      fail(*it, "start", start_error);
+    } else if (started_) {
+      start_component(*it);
+    }
     emit("component_joined", {{"component", name}, {"type", type}, {"stage", to_string(stage)}});
   }
 }
@@ -131,6 +183,7 @@ void Scheduler::run_tick() {
 void Scheduler::tick_once() {
   if (!started_) {
     started_ = true;
+    running_.store(true, std::memory_order_release);
     admit_handed_over();
     for (auto& c : components_) start_component(c);
   }
@@ -140,6 +193,7 @@ void Scheduler::tick_once() {
 std::uint64_t Scheduler::run() {
   if (!started_) {
     started_ = true;
+    running_.store(true, std::memory_order_release);
     admit_handed_over();
     for (auto& c : components_) start_component(c);
   }
@@ -152,6 +206,9 @@ std::uint64_t Scheduler::run() {
       std::this_thread::sleep_until(deadline);
       const auto woke = SteadyClock::now();
       clock_stats_.jitter.add(std::max(0.0, seconds_between(deadline, woke)));
+    } else {
+      wait_for_holds();
+      if (stop_requested()) break;
     }
     run_tick();
     if (config_.clock == ClockKind::Real) {

@@ -307,3 +307,41 @@ TEST(Params, AnOverriddenParameterIsCheckedAsIfTheConfigHadWrittenIt) {
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_THAT(problems[0], HasSubstr("is 'medium', but must be one of fast|slow"));
 }
+
+TEST(Config, ATimelineIsReadInOrderOfItsTimes) {
+  Config c = parse_config(std::string(kGood) +
+                              "timeline:\n"
+                              "  - {at_s: 0.8, add: [{name: late, type: sensor.example_sine}]}\n"
+                              "  - {at_s: 0.2, load: [example, ./x/selfsim_y.so]}\n",
+                          "/cfg/timeline.yaml");
+  ASSERT_EQ(c.timeline.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.timeline[0].at_s, 0.2);
+  ASSERT_EQ(c.timeline[0].load.size(), 2u);
+  EXPECT_EQ(c.timeline[0].load[0].name, "example");
+  EXPECT_EQ(c.timeline[0].load[1].name, "/cfg/x/selfsim_y.so");
+  EXPECT_DOUBLE_EQ(c.timeline[1].at_s, 0.8);
+  ASSERT_EQ(c.timeline[1].add.size(), 1u);
+  EXPECT_EQ(c.timeline[1].add[0].name, "late");
+}
+
+TEST(Config, TimelineMistakesAreReportedWhereTheyAre) {
+  try {
+    (void)parse_config(std::string(kGood) +
+                           "timeline:\n"
+                           "  - {at_s: 5, load: [example]}\n"
+                           "  - {load: [example]}\n"
+                           "  - {at_s: 0.5}\n"
+                           "  - {at_s: 0.5, add: [{name: sine, type: sensor.example_sine}]}\n"
+                           "  - {at: 0.5, load: [example]}\n",
+                       "t.yaml");
+    FAIL() << "no error";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.problems().size(), 6u) << e.what();
+    EXPECT_THAT(e.problems()[0], HasSubstr("t.yaml:12:12: 'at_s' (5 s) is not before the end of the run"));
+    EXPECT_THAT(e.problems()[1], HasSubstr("t.yaml:13:5: a timeline entry needs 'at_s'"));
+    EXPECT_THAT(e.problems()[2], HasSubstr("t.yaml:14:5: a timeline entry must 'load' a plugin or 'add' a component"));
+    EXPECT_THAT(e.problems()[3], HasSubstr("t.yaml:15:23: a second component is named 'sine'"));
+    EXPECT_THAT(e.problems()[4], HasSubstr("t.yaml:16:6: unknown key 'at' in a timeline entry (did you mean 'at_s'?)"));
+    EXPECT_THAT(e.problems()[5], HasSubstr("t.yaml:16:5: a timeline entry needs 'at_s'"));
+  }
+}

@@ -142,6 +142,83 @@ TEST(Runtime, WatchedFolderHotAddsANewPlugin) {
   ASSERT_NE(runtime.registry().find("actions.fixture_late"), nullptr);
 }
 
+Config timeline_config(const std::string& timeline) {
+  return parse_config(std::string(R"(plugins:
+  search_paths: [)") + SELFSIM_TEST_PLUGIN_DIR +
+                          R"(]
+  load: [example]
+scheduler: {rate_hz: 100, clock: sim, duration_s: 1.0}
+components:
+  - {name: sine, type: sensor.example_sine}
+  - {name: late, type: actions.fixture_late, await_plugin: true}
+timeline:
+)" + timeline,
+                      "timeline.yaml");
+}
+
+std::vector<Event> events_of(const EventLog& log, const std::string& type) {
+  std::vector<Event> out;
+  for (const auto& e : log.events()) {
+    if (e.type == type) out.push_back(e);
+  }
+  return out;
+}
+
+TEST(Runtime, ATimelineHotLoadsAPluginAtExactlyItsTickWithTheSimulatedClock) {
+  // The plugin takes 300 ms to register; the simulated run waits for it at 0.5 s, every time.
+  for (int run = 0; run < 2; ++run) {
+    EventLog log;
+    log.keep_in_memory();
+    Runtime runtime(timeline_config("  - {at_s: 0.5, load: [fixture_slow]}\n"), log);
+    EXPECT_EQ(runtime.run(), 100u);
+    const auto ticking = events_of(log, "late_ticking");
+    ASSERT_EQ(ticking.size(), 1u);
+    EXPECT_EQ(ticking[0].payload["tick"], 50);
+    const auto entries = events_of(log, "timeline_entry");
+    ASSERT_EQ(entries.size(), 1u);
+    EXPECT_DOUBLE_EQ(entries[0].t, 0.5);
+    EXPECT_EQ(entries[0].payload["loaded"], nlohmann::json::array({"fixture_slow"}));
+  }
+}
+
+TEST(Runtime, ATimelineAddsAComponentAtItsTick) {
+  EventLog log;
+  log.keep_in_memory();
+  Runtime runtime(
+      timeline_config(
+          "  - {at_s: 0.25, add: [{name: sine2, type: sensor.example_sine, params: {channel: signal2}}]}\n"),
+      log);
+  runtime.run();
+  const auto joined = events_of(log, "component_joined");
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_EQ(joined[0].payload["component"], "sine2");
+  EXPECT_DOUBLE_EQ(joined[0].t, 0.25);
+}
+
+TEST(Runtime, ATimelineComponentThatCannotBeBuiltIsRejectedAndTheRunGoesOn) {
+  EventLog log;
+  log.keep_in_memory();
+  Runtime runtime(timeline_config("  - {at_s: 0.25, add: [{name: sine2, type: sensor.example_sine, "
+                                  "params: {channel: signal2, no_such_param: 1}}]}\n"),
+                  log);
+  EXPECT_EQ(runtime.run(), 100u);
+  const auto rejected = events_of(log, "component_rejected");
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_THAT(rejected[0].payload["error"].get<std::string>(), HasSubstr("no_such_param"));
+}
+
+TEST(Runtime, ATimelinePluginThatIsNotThereIsAProblemBeforeTheRun) {
+  EventLog log;
+  Runtime runtime(timeline_config("  - {at_s: 0.5, load: [no_such_plugin]}\n"), log);
+  try {
+    runtime.prepare();
+    FAIL() << "a missing timeline plugin was accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("timeline.yaml:9:"));
+    EXPECT_THAT(e.what(), HasSubstr("no_such_plugin"));
+  }
+}
+
 TEST(ControlServer, LoadAddStatusAndStopOverTheSocket) {
   auto dir = temp_dir("control");
   const std::string socket_path = (dir / "control.sock").string();

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <thread>
 
 #include "selfsim/events/event_log.hpp"
@@ -189,6 +190,93 @@ TEST(Scheduler, AComponentHandedOverJustBeforeAStopStillJoinsAndIsStopped) {
   EXPECT_THAT(journal, ::testing::ElementsAre("start a", "tick a 0", "start late", "stop late", "stop a"));
   ASSERT_FALSE(log.events().empty());
   EXPECT_EQ(log.events().back().type, "component_joined");
+}
+
+TEST(Scheduler, AHandedOverComponentStartsOnTheCallersThreadAndNoTickWaitsForIt) {
+  // A driver's start() can block (a connect timeout); at 200 Hz ~60 ticks fit in its 300 ms.
+  class SlowStart final : public Component {
+   public:
+    explicit SlowStart(std::thread::id& started_on) : started_on_(started_on) {}
+    void start() override {
+      started_on_ = std::this_thread::get_id();
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    void tick(TickContext&) override {}
+
+   private:
+    std::thread::id& started_on_;
+  };
+  Bus bus;
+  EventLog log;
+  SchedulerConfig real;
+  real.rate_hz = 200;
+  real.clock = ClockKind::Real;
+  Scheduler scheduler(real, bus, log);
+  std::vector<std::string> journal;
+  scheduler.add(slot("a", Stage::Sense, std::make_shared<Probe>("a", journal)));
+  std::thread ticking([&] { scheduler.run(); });
+  while (scheduler.ticks() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::thread::id started_on;
+  const std::uint64_t before = scheduler.ticks();
+  scheduler.hand_over(slot("driver", Stage::Actuate, std::make_shared<SlowStart>(started_on)));
+  const std::uint64_t during = scheduler.ticks() - before;
+  scheduler.request_stop();
+  ticking.join();
+  EXPECT_EQ(started_on, std::this_thread::get_id());
+  EXPECT_GE(during, 30u) << "the tick thread waited for a hot-added component's start()";
+}
+
+TEST(Scheduler, AHandedOverComponentWhoseStartThrowsIsIsolatedWhenItJoins) {
+  class BadStart final : public Component {
+   public:
+    void start() override { throw std::runtime_error("no such serial port"); }
+    void tick(TickContext&) override { ADD_FAILURE() << "a component that failed to start ticked"; }
+  };
+  Bus bus;
+  EventLog log;
+  log.keep_in_memory();
+  std::vector<std::string> journal;
+  Scheduler scheduler(sim(10, 0), bus, log);
+  scheduler.add(slot("a", Stage::Sense, std::make_shared<Probe>("a", journal)));
+  scheduler.tick_once();
+  scheduler.hand_over(slot("bad", Stage::Actuate, std::make_shared<BadStart>()));
+  scheduler.tick_once();
+  scheduler.tick_once();
+  const auto types = types_of(log);
+  EXPECT_THAT(types, ::testing::Contains("component_failed"));
+  EXPECT_THAT(types, ::testing::Contains("motor_hold"));  // it was on the motor path
+}
+
+TEST(Scheduler, SimClockWaitsAtAHeldTickUntilItIsReleased) {
+  Bus bus;
+  EventLog log;
+  std::vector<std::string> journal;
+  std::mutex journal_mutex;
+  class Counting final : public Component {
+   public:
+    Counting(std::vector<std::string>& j, std::mutex& m) : j_(j), m_(m) {}
+    void tick(TickContext& tick) override {
+      std::lock_guard lock(m_);
+      j_.push_back("tick late " + std::to_string(tick.index()));
+    }
+
+   private:
+    std::vector<std::string>& j_;
+    std::mutex& m_;
+  };
+  Scheduler scheduler(sim(100, 1.0), bus, log);
+  scheduler.hold_before(30);
+  std::thread ticking([&] { scheduler.run(); });
+  while (scheduler.ticks() < 30) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(scheduler.ticks(), 30u) << "a held tick ran before it was released";
+  scheduler.hand_over(slot("late", Stage::Act, std::make_shared<Counting>(journal, journal_mutex)));
+  scheduler.release(30);
+  ticking.join();
+  EXPECT_EQ(scheduler.ticks(), 100u);
+  ASSERT_FALSE(journal.empty());
+  EXPECT_EQ(journal.front(), "tick late 30");
+  EXPECT_EQ(journal.size(), 70u);
 }
 
 TEST(Scheduler, StopRequestEndsTheRunAfterTheCurrentTick) {

@@ -57,6 +57,18 @@ struct PluginsConfig {
   double watch_interval_s = 0.25;
 };
 
+// Something the run does by itself at a time of its run: hot-loads plugins (which also
+// builds the await_plugin components they provide) and hot-adds components, as the
+// control interface would. With the simulated clock the entry joins at exactly the tick
+// of `at_s` (the scheduler waits for it there, so a run stays deterministic); with the
+// real clock the ticks never wait: it joins at the first tick boundary after it is ready.
+struct TimelineEntry {
+  double at_s = 0.0;
+  std::vector<PluginsConfig::Load> load;
+  std::vector<ComponentConfig> add;
+  SourceLocation where;
+};
+
 struct Config {
   std::string path;  // the file it came from
   std::string dir;   // its folder; relative paths in it resolve against this
@@ -66,6 +78,7 @@ struct Config {
   SchedulerConfig scheduler;
   RobotModelRef robot;
   std::vector<ComponentConfig> components;
+  std::vector<TimelineEntry> timeline;  // ascending at_s
 };
 
 // Several problems found at once; what() lists them one per line.

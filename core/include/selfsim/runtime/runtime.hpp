@@ -2,7 +2,8 @@
 // configures every component, checks the bus wiring and that every required service
 // has a provider (all of this is `selfsim validate`), then runs the scheduler. While running it accepts new plugins and
 // components from other threads (the control interface, the watched folder): they are
-// loaded and configured off the tick thread and join at a tick boundary.
+// loaded and configured off the tick thread and join at a tick boundary. The config's
+// timeline does the same by itself at the run times it names.
 #pragma once
 
 #include <atomic>
@@ -73,6 +74,10 @@ class Runtime {
   void emit(const std::string& type, nlohmann::json payload);
   void emit_plugin_loaded(const PluginInfo& info);
   void watch_loop(std::string folder, double interval_s);
+  // The timeline's thread: each entry waits for its tick, is loaded and added, and releases
+  // the scheduler's hold on that tick.
+  void play_timeline();
+  [[nodiscard]] std::uint64_t tick_of(double at_s) const;
 
   Config config_;
   EventLog& events_;
@@ -91,6 +96,8 @@ class Runtime {
 
   std::atomic<bool> watching_{false};
   std::thread watcher_;
+  std::atomic<bool> run_over_{false};
+  std::thread timeline_;
 };
 
 }  // namespace selfsim

@@ -3,13 +3,16 @@
 // deterministic) or the real clock (sleeps to each deadline, counts overruns and
 // jitter). A component that throws is isolated and reported; if it is on the motor
 // path, every motor-path component is told to hold its last safe pose. Components
-// handed over from another thread (hot-add) join at the next tick boundary.
+// handed over from another thread (hot-add) are started on that thread and join at the
+// next tick boundary, so a slow start() never delays a tick.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,7 @@ struct ScheduledComponent {
   std::shared_ptr<Component> component;
   bool started = false;
   bool failed = false;
+  std::string start_error;      // a hand-over's start() threw this (reported when it joins)
   std::uint64_t start_seq = 0;  // order of starting; stop runs in reverse
   std::string failure;
   TickStats timing;
@@ -50,8 +54,18 @@ class Scheduler {
 
   // Before run(): adds a component (already configured). Order within a stage is the order of adding.
   void add(ScheduledComponent component);
-  // From any thread, while running: the component is started and joins at the next tick boundary.
+  // From any thread but the tick thread: the component is started here (once the run has
+  // started; before that, with the rest) and joins at the next tick boundary. A start that
+  // throws is reported as the component's failure when it joins.
   void hand_over(ScheduledComponent component);
+
+  // Simulated clock only: run() waits before running tick `tick` until release(tick), so
+  // that what another thread hands over for that tick joins at exactly that tick (a
+  // config's timeline). With the real clock ticks never wait and holds are ignored.
+  void hold_before(std::uint64_t tick);
+  void release(std::uint64_t tick);
+  // Releases every hold (the run ends, or their producer gave up).
+  void release_all();
 
   // Starts the components, ticks until the duration is reached or stop is requested, then
   // stops the components in reverse order. Returns the number of ticks run.
@@ -79,6 +93,7 @@ class Scheduler {
  private:
   void start_component(ScheduledComponent& c);
   void admit_handed_over();
+  void wait_for_holds();
   void run_tick();
   void fail(ScheduledComponent& c, const std::string& phase, const std::string& what);
   void hold_motor_path(const std::string& reason);
@@ -93,6 +108,11 @@ class Scheduler {
   std::mutex hand_over_mutex_;
   std::vector<ScheduledComponent> handed_over_;
   std::atomic<bool> has_handed_over_{false};
+  std::atomic<bool> running_{false};  // started_, readable from hand_over's thread
+  std::mutex hold_mutex_;
+  std::condition_variable hold_released_;
+  std::multiset<std::uint64_t> holds_;
+  std::atomic<bool> has_holds_{false};
   std::atomic<bool> stop_requested_{false};
   std::atomic<std::uint64_t> tick_{0};
   bool started_ = false;
