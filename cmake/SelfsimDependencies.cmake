@@ -15,6 +15,9 @@ find_package(assimp REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # The UDP motor protocol's CRC-32 (systems/motor/src/udp_protocol.cpp).
 find_package(ZLIB REQUIRED)
+# The UDP motor link's authentication (systems/motor/src/udp_auth.cpp): libsodium's
+# crypto_auth, found with pkg-config (Debian: libsodium-dev).
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # Cameras and vision (systems/vision and the plugins on it) and
 # the CLI's `camera snapshot`; never the kernel.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)

@@ -1,7 +1,10 @@
 # configs/motor_demo.yaml with the real-hardware driver: the guarded commands go over UDP
 # to a motor controller, upsampled 4x on the driver's own thread; the controller's joint
-# state comes back. Start the reference controller first, in another terminal:
-#   selfsim motor-server --robot configs/robots/leo/leo.urdf --start-pose configs/robots/leo/posegraph.yaml --port 9750
+# state comes back. The link is authenticated with a key file both ends share
+# (configs/motor_link.key, not in the repository: make your own once). Then start the
+# reference controller first, in another terminal:
+#   selfsim motor-server --new-key configs/motor_link.key
+#   selfsim motor-server --robot configs/robots/leo/leo.urdf --start-pose configs/robots/leo/posegraph.yaml --port 9750 --key configs/motor_link.key
 #   selfsim run configs/motor_udp_demo.yaml
 # The virtual world follows the measured joint state, so the buttons still respond.
 description: Leo's repertoire and the blue button, driving a separate motor-server process over UDP
@@ -37,4 +40,4 @@ components:
     params: {world: world, velocity_peak_factor: 1.5}  # actuator.udp_motor's upsampler peaks at 1.5x the mean
   - name: motors
     type: actuator.udp_motor
-    params: {host: 127.0.0.1, port: 9750, upsample: 4}
+    params: {host: 127.0.0.1, port: 9750, upsample: 4, key: motor_link.key}  # relative to this file

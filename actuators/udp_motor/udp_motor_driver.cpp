@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "selfsim/log.hpp"
 #include "selfsim/robot/model_cache.hpp"
@@ -21,6 +22,8 @@ std::string seconds_text(double s) {
 }
 
 constexpr std::size_t kSentRing = 1024;
+// Seconds between the hellos of a handshake.
+constexpr double kHelloResendS = 0.1;
 
 }  // namespace
 
@@ -39,6 +42,14 @@ std::vector<ParamSpec> UdpMotorDriver::params() {
           .range(0.5, 1000.0),
       ParamSpec::Double("stats_every_s", 1.0, "Seconds of run time between udp_motor_stats events (0: none)")
           .at_least(0.0),
+      ParamSpec::Path("key", "",
+                      "The link key file it shares with the controller (`selfsim motor-server --key FILE`; make one "
+                      "with `selfsim motor-server --new-key FILE`)")
+          .required(),
+      ParamSpec::Int("session_commands", 1'000'000'000'000,
+                     "Commands per session: it opens a new session before its sequence numbers reach this, so "
+                     "they never wrap")
+          .range(10, 1e18),
   };
 }
 
@@ -54,7 +65,14 @@ UdpMotorDriver::UdpMotorDriver(const ComponentArgs& args)
       state_timeout_s_(args.params.get_double("state_timeout_s")),
       heartbeat_hz_(args.params.get_double("heartbeat_hz")),
       stats_every_s_(args.params.get_double("stats_every_s")),
+      key_path_(args.params.get_string("key")),
+      session_commands_(static_cast<std::uint64_t>(args.params.get_int("session_commands"))),
       epoch_(std::chrono::steady_clock::now()) {
+  try {
+    link_key_ = udp::Key::load(key_path_);
+  } catch (const Error& e) {
+    throw Error(where() + ": " + e.what());
+  }
   in_addr probe{};
   if (::inet_pton(AF_INET, host_.c_str(), &probe) != 1) {
     throw Error(where() + ": 'host' must be an IPv4 address such as 127.0.0.1, not '" + host_ + "'");
@@ -65,6 +83,7 @@ UdpMotorDriver::UdpMotorDriver(const ComponentArgs& args)
                 "), or an idle link would count as lost");
   }
   for (auto e : udp::all_packet_errors()) counters_.malformed[udp::to_string(e)] = 0;
+  for (const char* reason : {"bad_tag", "unknown_session"}) counters_.unauthenticated[reason] = 0;
   sent_ring_.resize(kSentRing);
   receive_buffer_.resize(65536);
 }
@@ -89,78 +108,65 @@ void UdpMotorDriver::start() {
   const std::string server = host_ + ":" + std::to_string(port_);
   UdpSocket socket(where(), host_, port_);
   const double deadline = now() + connect_timeout_s_;
-  const double resend_s = std::min(0.1, connect_timeout_s_ / 4.0);
-  std::optional<udp::Packet> reply;
-  std::string last_problem;
+  const double resend_s = std::min(kHelloResendS, connect_timeout_s_ / 4.0);
+  robot::JointState measured;
+  bool holding = false;
+  std::uint64_t session = 0;
   {
     std::lock_guard lock(mutex_);
     socket_ = std::move(socket);
-    double next_hello = now();
-    while (!reply && now() < deadline) {
-      if (now() >= next_hello) {
-        send_simple(udp::PacketKind::Hello, now());
-        next_hello = now() + resend_s;
+    session_.reset();
+    server_joints_.reset();
+    latest_state_.reset();
+    begin_handshake("start", now());
+    while (!session_ && !server_joints_ && now() < deadline) {
+      if (now() >= next_hello_at_) {
+        send_hello(now());
+        next_hello_at_ = now() + resend_s;
       }
-      if (!socket_.wait_readable(std::min(next_hello, deadline) - now())) continue;
-      std::size_t size = 0;
-      for (;;) {
-        const auto got = socket_.receive(receive_buffer_, size);
-        if (got == UdpSocket::Received::Nothing) break;
-        if (got == UdpSocket::Received::Refused) {
-          counters_.refused_by_host++;
-          last_problem = "nothing listens on that port";
-          continue;
-        }
-        const udp::DecodeResult decoded = udp::decode(std::span<const std::uint8_t>(receive_buffer_.data(), size));
-        if (!decoded.ok()) {
-          counters_.malformed[udp::to_string(decoded.error)]++;
-          last_problem = "its replies are not valid: " + decoded.detail;
-          continue;
-        }
-        if (decoded.packet.kind != udp::PacketKind::State) {
-          counters_.unexpected_kind++;
-          continue;
-        }
-        if (decoded.packet.positions.size() != model_->dof()) {
-          throw Error(where() + ": the motor server at " + server + " drives " +
-                      std::to_string(decoded.packet.positions.size()) + " joints, but robot model '" + model_->name() +
-                      "' has " + std::to_string(model_->dof()));
-        }
-        reply = decoded.packet;
-        accept_state(decoded, now());
-        break;
-      }
+      if (socket_.wait_readable(std::min(next_hello_at_, deadline) - now())) receive_all(now());
     }
-    if (!reply) {
+    if (server_joints_) {
       socket_ = UdpSocket();
+      handshake_.reset();
+      throw Error(where() + ": the motor server at " + server + " drives " + std::to_string(*server_joints_) +
+                  " joints, but robot model '" + model_->name() + "' has " + std::to_string(model_->dof()));
+    }
+    if (!session_ || !latest_state_) {
+      socket_ = UdpSocket();
+      handshake_.reset();
+      session_.reset();
       std::string message = where() + ": no reply from a motor server at " + server + " within " +
-                            seconds_text(connect_timeout_s_) + " (is `selfsim motor-server` running?)";
-      if (!last_problem.empty()) message += "; " + last_problem;
+                            seconds_text(connect_timeout_s_) +
+                            " (is `selfsim motor-server` running, with the same key?)";
+      if (counters_.refused_by_host > 0) message += "; nothing listens on that port";
+      if (counters_.unauthenticated["bad_tag"] > 0) {
+        message += "; its welcome does not verify under the key in " + key_path_ + " (the server has another key)";
+      }
+      if (!last_malformed_.empty()) message += "; its replies are not valid: " + last_malformed_;
       throw Error(message);
     }
-    Eigen::VectorXd measured =
-        Eigen::Map<const Eigen::VectorXd>(reply->positions.data(), static_cast<Eigen::Index>(reply->positions.size()));
+    const udp::Packet& reply = latest_state_->packet;
+    const Eigen::VectorXd positions =
+        Eigen::Map<const Eigen::VectorXd>(reply.positions.data(), static_cast<Eigen::Index>(reply.positions.size()));
     motor_system::UpsamplerOptions options;
     options.upsample = upsample_;
-    upsampler_.emplace(measured, options);
-    // Continue the controller's numbering: a restarted driver's commands must not look stale.
-    next_command_sequence_ = reply->status.applied_sequence + 1;
+    upsampler_.emplace(positions, options);
+    measured.time = 0.0;
+    measured.positions = positions;
+    measured.velocities =
+        Eigen::Map<const Eigen::VectorXd>(reply.velocities.data(), static_cast<Eigen::Index>(reply.velocities.size()));
+    measured.command_sequence = reply.status.applied_guard_sequence;
+    holding = reply.status.holding();
+    session = session_->id;
   }
-
-  robot::JointState measured;
-  measured.time = 0.0;
-  measured.positions =
-      Eigen::Map<const Eigen::VectorXd>(reply->positions.data(), static_cast<Eigen::Index>(reply->positions.size()));
-  measured.velocities =
-      Eigen::Map<const Eigen::VectorXd>(reply->velocities.data(), static_cast<Eigen::Index>(reply->velocities.size()));
-  measured.command_sequence = reply->status.applied_guard_sequence;
   state_out_.publish(std::move(measured));
   {
     std::lock_guard lock(mutex_);
     published_state_version_ = state_version_;
   }
-  log().info("{}: connected to the motor server at {} ({} joints){}", where(), server, model_->dof(),
-             reply->status.holding() ? ", which is holding" : "");
+  log().info("{}: connected to the motor server at {} ({} joints, session {}){}", where(), server, model_->dof(),
+             session, holding ? ", which is holding" : "");
 
   running_.store(true);
   thread_ = std::thread([this] { link_loop(); });
@@ -183,32 +189,52 @@ void UdpMotorDriver::hold_last_safe_pose() {
   if (upsampler_) upsampler_->hold();
 }
 
-void UdpMotorDriver::send_simple(udp::PacketKind kind, double at) {
+void UdpMotorDriver::begin_handshake(const char* why, double at) {
+  handshake_.emplace(link_key_);
+  handshake_reason_ = why;
+  next_hello_at_ = at;
+  if (std::string_view(why) != "start") {
+    log().info("{}: opening a new session with the motor server at {}:{} ({})", where(), host_, port_,
+               std::string_view(why) == "rekey" ? "the session's command numbers are running out"
+                                                : "it has been silent; restarted?");
+  }
+}
+
+void UdpMotorDriver::send_hello(double at) {
+  const std::vector<std::uint8_t> hello =
+      handshake_->hello(static_cast<std::uint32_t>(model_->dof()), next_hello_sequence_++, at);
+  if (!socket_.send(hello)) {
+    counters_.send_failures++;
+    return;
+  }
+  counters_.hellos_sent++;
+}
+
+void UdpMotorDriver::send_heartbeat(double at) {
   udp::Packet packet;
-  packet.kind = kind;
+  packet.kind = udp::PacketKind::Heartbeat;
+  packet.session = session_->id;
   packet.sequence = next_heartbeat_sequence_++;
   packet.sender_time = at;
   packet.joints = static_cast<std::uint32_t>(model_->dof());
-  udp::encode(packet, send_buffer_);
+  udp::encode_sealed(packet, session_->key, send_buffer_);
   if (!socket_.send(send_buffer_)) {
     counters_.send_failures++;
     return;
   }
-  if (kind == udp::PacketKind::Hello)
-    counters_.hellos_sent++;
-  else
-    counters_.heartbeats_sent++;
+  counters_.heartbeats_sent++;
 }
 
 void UdpMotorDriver::send_command(const motor_system::UpsampledPoint& point, double at) {
   udp::Packet packet;
   packet.kind = udp::PacketKind::Command;
+  packet.session = session_->id;
   packet.sequence = next_command_sequence_++;
   packet.sender_time = point.time;
   packet.positions.assign(point.positions.data(), point.positions.data() + point.positions.size());
   packet.guard_sequence = point.guard_sequence;
   packet.flags = point.hold ? udp::kCommandHold : 0u;
-  udp::encode(packet, send_buffer_);
+  udp::encode_sealed(packet, session_->key, send_buffer_);
   if (!socket_.send(send_buffer_)) {
     counters_.send_failures++;
     return;
@@ -218,24 +244,14 @@ void UdpMotorDriver::send_command(const motor_system::UpsampledPoint& point, dou
   sent_ring_[packet.sequence % kSentRing] = {packet.sequence, at};
 }
 
-bool UdpMotorDriver::accept_state(const udp::DecodeResult& decoded, double at) {
-  const udp::Packet& p = decoded.packet;
-  if (p.kind != udp::PacketKind::State) {
-    counters_.unexpected_kind++;
-    return false;
-  }
+bool UdpMotorDriver::accept_state(const udp::Packet& p, double at) {
   if (p.positions.size() != model_->dof()) {
     counters_.wrong_joint_states++;
     return false;
   }
-  if (latest_state_ && p.sequence <= latest_state_->packet.sequence) {
-    // Reordered or duplicated, unless the link was silent: a restarted controller numbers
-    // its states from 1 again, so after a loss the next valid state is taken whatever its number.
-    if (at - last_state_at_ <= state_timeout_s_) {
-      counters_.stale_states++;
-      return false;
-    }
-    log().warn("{}: the motor server numbers its states from {} again (restarted?); following it", where(), p.sequence);
+  if (latest_state_ && latest_state_->packet.session == p.session && p.sequence <= latest_state_->packet.sequence) {
+    counters_.stale_states++;  // reordered or duplicated
+    return false;
   }
   counters_.states_received++;
   const SentCommand& sent = sent_ring_[p.status.applied_sequence % kSentRing];
@@ -252,6 +268,76 @@ bool UdpMotorDriver::accept_state(const udp::DecodeResult& decoded, double at) {
   return true;
 }
 
+void UdpMotorDriver::receive(std::span<const std::uint8_t> datagram, double at) {
+  const udp::DecodeResult decoded = udp::decode(datagram);
+  if (!decoded.ok()) {
+    counters_.malformed[udp::to_string(decoded.error)]++;
+    last_malformed_ = decoded.detail;
+    return;
+  }
+  const udp::Packet& p = decoded.packet;
+  if (p.kind == udp::PacketKind::Welcome) {
+    if (!handshake_) {
+      // An answer to a handshake that is over (a resent hello's).
+      if (udp::authentic(datagram, link_key_))
+        counters_.stale_welcomes++;
+      else
+        counters_.unauthenticated["bad_tag"]++;
+      return;
+    }
+    udp::Handshake::Result result = handshake_->accept(datagram, p);
+    switch (result.outcome) {
+      case udp::Handshake::Outcome::Accepted:
+        break;
+      case udp::Handshake::Outcome::OtherHello:
+        counters_.stale_welcomes++;
+        return;
+      case udp::Handshake::Outcome::WrongSession:
+        counters_.unauthenticated["unknown_session"]++;
+        return;
+      case udp::Handshake::Outcome::BadTag:
+      case udp::Handshake::Outcome::NotAWelcome:
+        counters_.unauthenticated["bad_tag"]++;
+        return;
+    }
+    if (p.positions.size() != model_->dof()) {
+      counters_.wrong_joint_states++;
+      server_joints_ = p.positions.size();
+      return;
+    }
+    if (session_) previous_session_ = session_->id;
+    session_ = std::move(result.session);
+    handshake_.reset();
+    counters_.sessions++;
+    next_command_sequence_ = 1;
+    next_heartbeat_sequence_ = 1;
+    std::fill(sent_ring_.begin(), sent_ring_.end(), SentCommand{});
+    if (counters_.sessions > 1) {
+      log().info("{}: session {} with the motor server at {}:{} ({})", where(), session_->id, host_, port_,
+                 handshake_reason_);
+    }
+    accept_state(p, at);
+    return;
+  }
+  if (p.kind != udp::PacketKind::State) {
+    counters_.unexpected_kind++;
+    return;
+  }
+  if (session_ && p.session == previous_session_ && previous_session_ != 0) {
+    counters_.stale_states++;  // still in flight from the session before
+    return;
+  }
+  if (!session_ || p.session != session_->id) {
+    counters_.unauthenticated["unknown_session"]++;
+    return;
+  }
+  if (!udp::authentic(datagram, session_->key)) {
+    counters_.unauthenticated["bad_tag"]++;
+    return;
+  }
+  accept_state(p, at);
+}
+
 void UdpMotorDriver::receive_all(double at) {
   std::size_t size = 0;
   for (;;) {
@@ -261,12 +347,7 @@ void UdpMotorDriver::receive_all(double at) {
       counters_.refused_by_host++;
       continue;
     }
-    const udp::DecodeResult decoded = udp::decode(std::span<const std::uint8_t>(receive_buffer_.data(), size));
-    if (!decoded.ok()) {
-      counters_.malformed[udp::to_string(decoded.error)]++;
-      continue;
-    }
-    accept_state(decoded, at);
+    receive(std::span<const std::uint8_t>(receive_buffer_.data(), size), at);
   }
 }
 
@@ -286,6 +367,7 @@ void UdpMotorDriver::link_loop() {
       } else if (holding_ && sample_period > 0.0) {
         wake = std::min(wake, next_hold_send);
       }
+      if (handshake_) wake = std::min(wake, next_hello_at_);
     }
     const double wait = wake - now();
     if (wait > 0.0) (void)socket_.wait_readable(wait);
@@ -293,6 +375,19 @@ void UdpMotorDriver::link_loop() {
     std::lock_guard lock(mutex_);
     const double t = now();
     receive_all(t);
+    // A new session when the controller went silent (restarted?) or before the session's
+    // numbers run out; the old one serves until the welcome comes.
+    if (!handshake_) {
+      if (t - last_state_at_ > state_timeout_s_) {
+        begin_handshake("silence", t);
+      } else if (next_command_sequence_ >= session_commands_) {
+        begin_handshake("rekey", t);
+      }
+    }
+    if (handshake_ && t >= next_hello_at_) {
+      send_hello(t);
+      next_hello_at_ = t + kHelloResendS;
+    }
     const double sample_period = tick_dt_ > 0.0 ? tick_dt_ / upsample_ : 0.0;
     due.clear();
     while (auto point = upsampler_->next(t)) due.push_back(std::move(*point));
@@ -313,7 +408,7 @@ void UdpMotorDriver::link_loop() {
       next_heartbeat = t + 1.0 / heartbeat_hz_;
       next_hold_send = t + sample_period;
     } else if (t >= next_heartbeat) {
-      send_simple(udp::PacketKind::Heartbeat, t);
+      send_heartbeat(t);
       next_heartbeat = t + 1.0 / heartbeat_hz_;
     }
   }
@@ -323,6 +418,9 @@ nlohmann::json UdpMotorDriver::stats_json() const {
   nlohmann::json j = {{"commands_sent", counters_.commands_sent},
                       {"heartbeats_sent", counters_.heartbeats_sent},
                       {"hellos_sent", counters_.hellos_sent},
+                      {"sessions", counters_.sessions},
+                      {"session", session_ ? session_->id : 0},
+                      {"stale_welcomes", counters_.stale_welcomes},
                       {"send_failures", counters_.send_failures},
                       {"refused_by_host", counters_.refused_by_host},
                       {"states_received", counters_.states_received},
@@ -330,6 +428,7 @@ nlohmann::json UdpMotorDriver::stats_json() const {
                       {"wrong_joint_states", counters_.wrong_joint_states},
                       {"unexpected_kind", counters_.unexpected_kind},
                       {"malformed", counters_.malformed},
+                      {"unauthenticated", counters_.unauthenticated},
                       {"late_sends", counters_.late_sends},
                       {"refused_commands", refused_commands_},
                       {"rtt_count", counters_.rtt_count},
@@ -350,6 +449,8 @@ nlohmann::json UdpMotorDriver::stats_json() const {
                    {"duplicates", s.duplicates},
                    {"gaps", s.gaps},
                    {"malformed", s.malformed},
+                   {"unauthenticated", s.unauthenticated},
+                   {"rejected", s.rejected},
                    {"applied_sequence", s.applied_sequence}};
   }
   return j;

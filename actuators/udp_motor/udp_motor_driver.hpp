@@ -2,15 +2,20 @@
 // (selfsim/motor_system/udp_protocol.hpp; `selfsim motor-server` is the reference
 // controller).
 //
-// start() says hello and waits for the controller's state (a clear error if none comes),
-// then publishes that measured JointState, so the guard's stream starts where the robot
-// is. Each tick hands the newest GuardedCommand to a link thread, which upsamples it
-// within the segment the guard checked (motor_system::SegmentUpsampler: `upsample` points
-// per tick, spaced on the steady clock, one tick of latency), sends them as command
-// packets, sends heartbeats while idle and receives the controller's states; tick()
-// publishes the newest one. Events are emitted from tick() only: motor_link_lost /
-// motor_link_restored, udp_motor_refused_command, and udp_motor_stats every
-// `stats_every_s`.
+// The link is authenticated (selfsim/motor_system/udp_auth.hpp): the constructor reads the
+// link key file (`key`); start() opens a session with a handshake (a hello with a fresh
+// nonce, answered by the controller's welcome with its own) and waits for the welcome,
+// which carries the controller's state (a clear error if none comes), then publishes that
+// measured JointState, so the guard's stream starts where the robot is. Each tick hands
+// the newest GuardedCommand to a link thread, which upsamples it within the segment the
+// guard checked (motor_system::SegmentUpsampler: `upsample` points per tick, spaced on the
+// steady clock, one tick of latency), sends them as command packets sealed with the
+// session's key, sends heartbeats while idle and receives the controller's states (only
+// authentic ones of the session count); tick() publishes the newest one. The link thread
+// opens a new session when the controller has been silent for `state_timeout_s` (it
+// restarted?) and before the session's command numbers reach `session_commands`, so they
+// never wrap. Events are emitted from tick() only: motor_link_lost / motor_link_restored,
+// udp_motor_refused_command, and udp_motor_stats every `stats_every_s`.
 #pragma once
 
 #include <atomic>
@@ -19,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,6 +32,7 @@
 #include "selfsim/component/component.hpp"
 #include "selfsim/guard/guarded_command.hpp"
 #include "selfsim/motor_system/segment_upsampler.hpp"
+#include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/motor_system/udp_protocol.hpp"
 #include "selfsim/params/param_spec.hpp"
 #include "selfsim/robot/joint_state.hpp"
@@ -52,6 +59,8 @@ class UdpMotorDriver final : public Component {
     std::uint64_t commands_sent = 0;
     std::uint64_t heartbeats_sent = 0;
     std::uint64_t hellos_sent = 0;
+    std::uint64_t sessions = 0;        // sessions opened (the first by start())
+    std::uint64_t stale_welcomes = 0;  // authentic welcomes to an older hello, or again
     std::uint64_t send_failures = 0;
     std::uint64_t refused_by_host = 0;  // ICMP: nothing listens on the server's port
     std::uint64_t states_received = 0;
@@ -59,8 +68,10 @@ class UdpMotorDriver final : public Component {
     std::uint64_t wrong_joint_states = 0;
     std::uint64_t unexpected_kind = 0;
     std::map<std::string, std::uint64_t> malformed;  // by udp::to_string(PacketError)
-    std::uint64_t late_sends = 0;                    // points sent more than one sample period after due
-    std::uint64_t rtt_count = 0;                     // command -> state round trips measured
+    // States and welcomes refused for their authentication: "bad_tag", "unknown_session".
+    std::map<std::string, std::uint64_t> unauthenticated;
+    std::uint64_t late_sends = 0;  // points sent more than one sample period after due
+    std::uint64_t rtt_count = 0;   // command -> state round trips measured
     double rtt_sum_s = 0.0;
     double rtt_max_s = 0.0;
   };
@@ -74,10 +85,15 @@ class UdpMotorDriver final : public Component {
   void link_loop();
   // Drains the socket; with the mutex held.
   void receive_all(double now);
-  // Accepts a state packet; with the mutex held. False if refused.
-  bool accept_state(const motor_system::udp::DecodeResult& decoded, double now);
+  // One datagram from the controller; with the mutex held.
+  void receive(std::span<const std::uint8_t> datagram, double now);
+  // Accepts an authentic state (or welcome) of the session; with the mutex held. False if refused.
+  bool accept_state(const motor_system::udp::Packet& state, double now);
+  // Begins a handshake (`why`: "start", "silence", "rekey"); the link thread sends its hellos.
+  void begin_handshake(const char* why, double now);
+  void send_hello(double now);
   void send_command(const motor_system::UpsampledPoint& point, double now);
-  void send_simple(motor_system::udp::PacketKind kind, double now);
+  void send_heartbeat(double now);
   [[nodiscard]] nlohmann::json stats_json() const;  // with the mutex held
 
   // Parameters.
@@ -92,6 +108,9 @@ class UdpMotorDriver final : public Component {
   double state_timeout_s_;
   double heartbeat_hz_;
   double stats_every_s_;
+  std::string key_path_;
+  motor_system::udp::Key link_key_;
+  std::uint64_t session_commands_;
 
   std::shared_ptr<const robot::RobotModel> model_;
   Subscriber<guard::GuardedCommand> commands_;
@@ -119,10 +138,18 @@ class UdpMotorDriver final : public Component {
   double last_state_at_ = 0.0;
   std::uint64_t refused_commands_ = 0;
   Counters counters_;
+  std::optional<motor_system::udp::Session> session_;      // none before start()'s handshake succeeds
+  std::optional<motor_system::udp::Handshake> handshake_;  // one under way
+  std::uint64_t previous_session_ = 0;                     // the session before (its late states are stale)
+  std::string handshake_reason_;
+  double next_hello_at_ = 0.0;
+  std::optional<std::size_t> server_joints_;  // a welcome for another joint count (start() fails)
+  std::string last_malformed_;                // what was wrong with the last malformed datagram
 
-  // Link-thread state.
+  // Link-thread state (per session: the sequence numbers).
   std::uint64_t next_command_sequence_ = 1;
   std::uint64_t next_heartbeat_sequence_ = 1;
+  std::uint64_t next_hello_sequence_ = 1;
   std::uint64_t last_sent_guard_sequence_ = 0;
   std::vector<std::uint8_t> send_buffer_;
   std::vector<std::uint8_t> receive_buffer_;

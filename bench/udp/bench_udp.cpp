@@ -1,12 +1,15 @@
 // bench_udp: the UDP motor path on loopback at 4x upsampling, against a MotorServer in this
-// process (its own thread).
-//   UdpRoundTrip/DOF: what the driver's link thread does per packet, back to back: take the
-//     next upsampled point (SegmentUpsampler over guarded commands), encode a command
-//     packet, send it, wait for the server's state packet, decode it. Time per iteration is
-//     one round trip; p50/p99/max are per round trip.
-//   DriverLink/DOF: actuator.udp_motor itself (the plugin), ticked at 100 Hz on the real
-//     clock for 2 s with a guarded command each tick: the round trips its link thread
-//     measured (command sent -> the state that applied it received), and its late sends.
+// process (its own thread) that knows the robot model (limits checked), with a fresh link
+// key in a temporary folder (docs/motor_protocol.md).
+//   UdpRoundTrip/DOF: after one hello/welcome handshake, what the driver's link thread does
+//     per packet, back to back: take the next upsampled point (SegmentUpsampler over guarded
+//     commands), encode and seal a command packet with the session key, send it, wait for
+//     the server's state packet, decode it and check its tag. Time per iteration is one
+//     round trip; p50/p99/max are per round trip.
+//   DriverLink/DOF: actuator.udp_motor itself (the plugin, given the key file), ticked at
+//     100 Hz on the real clock for 2 s with a guarded command each tick: the round trips
+//     its link thread measured (command sent -> the state that applied it received), and
+//     its late sends.
 //   Encode/Decode: the protocol alone.
 #include <arpa/inet.h>
 #include <benchmark/benchmark.h>
@@ -18,9 +21,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include "selfsim/events/event_log.hpp"
@@ -28,6 +36,7 @@
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/motor_system/motor_server.hpp"
 #include "selfsim/motor_system/segment_upsampler.hpp"
+#include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/motor_system/udp_protocol.hpp"
 #include "selfsim/plugin/loader.hpp"
 #include "selfsim/robot/joint_state.hpp"
@@ -51,10 +60,18 @@ std::string chain_urdf(int dof) {
   return xml + "</robot>";
 }
 
+// The guard's options for an upsampling driver: velocities checked for its time law's peak
+// (actuator.udp_motor refuses commands checked for less).
+guard::GuardOptions upsampling_guard() {
+  guard::GuardOptions options;
+  options.velocity_peak_factor = guard::kTimeLawPeakFactor;
+  return options;
+}
+
 // One period of a sine on every joint, as guarded commands: it ends where it starts, so
 // the list can be played again and again.
 std::vector<guard::GuardedCommand> sine_commands(const robot::RobotModel& model, int ticks) {
-  guard::CollisionGuard guard(model, guard::adjacent_pairs(model));
+  guard::CollisionGuard guard(model, guard::adjacent_pairs(model), upsampling_guard());
   const auto n = static_cast<Eigen::Index>(model.dof());
   if (!guard.start(Eigen::VectorXd::Zero(n)).ok()) throw Error("bench: the guard refused the start pose");
   std::vector<guard::GuardedCommand> out;
@@ -67,6 +84,36 @@ std::vector<guard::GuardedCommand> sine_commands(const robot::RobotModel& model,
   }
   return out;
 }
+
+// A folder of this process's own (mkdtemp: mode 0700) holding a fresh link key file (mode
+// 0600, udp::write_new_key_file), removed with everything in it when it goes.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string path = (std::filesystem::temp_directory_path() / "selfsim_bench_udp_XXXXXX").string();
+    if (::mkdtemp(path.data()) == nullptr) throw Error("bench: cannot make a temporary folder like " + path);
+    path_ = path;
+    try {
+      udp::write_new_key_file(key_file());
+    } catch (...) {
+      std::error_code ignored;
+      std::filesystem::remove_all(path_, ignored);
+      throw;
+    }
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::string key_file() const { return (path_ / "link.key").string(); }
+
+ private:
+  std::filesystem::path path_;
+};
 
 int connect_to(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -89,21 +136,62 @@ void report_percentiles(benchmark::State& state, std::vector<double>& samples_us
   state.counters["max_us"] = samples_us.back();
 }
 
+// The driver's end of the handshake on a connected socket: hellos every 0.1 s until a
+// welcome to one of them verifies (at most 1 s). The session, or nothing.
+std::optional<udp::Session> open_session(int fd, const udp::Key& key, std::uint32_t joints) {
+  const udp::Handshake handshake(key);
+  std::vector<std::uint8_t> in(65536);
+  const auto epoch = Clock::now();
+  const auto deadline = epoch + std::chrono::seconds(1);
+  std::uint64_t hello_sequence = 0;
+  while (Clock::now() < deadline) {
+    const std::vector<std::uint8_t> hello =
+        handshake.hello(joints, ++hello_sequence, std::chrono::duration<double>(Clock::now() - epoch).count());
+    (void)::send(fd, hello.data(), hello.size(), 0);
+    const auto resend_at = std::min(Clock::now() + std::chrono::milliseconds(100), deadline);
+    while (Clock::now() < resend_at) {
+      pollfd p{fd, POLLIN, 0};
+      const auto wait = std::chrono::ceil<std::chrono::milliseconds>(resend_at - Clock::now()).count();
+      if (::poll(&p, 1, static_cast<int>(wait)) != 1) break;
+      const ssize_t n = ::recv(fd, in.data(), in.size(), 0);
+      if (n <= 0) continue;
+      const std::span<const std::uint8_t> datagram(in.data(), static_cast<std::size_t>(n));
+      const udp::DecodeResult decoded = udp::decode(datagram);
+      if (!decoded.ok()) continue;
+      udp::Handshake::Result result = handshake.accept(datagram, decoded.packet);
+      if (result.outcome == udp::Handshake::Outcome::Accepted) return std::move(result.session);
+    }
+  }
+  return std::nullopt;
+}
+
 void UdpRoundTrip(benchmark::State& state) {
   const int dof = static_cast<int>(state.range(0));
-  const robot::RobotModel model = robot::RobotModel::parse(chain_urdf(dof), "chain.urdf", {});
-  const std::vector<guard::GuardedCommand> commands = sine_commands(model, 400);
+  const auto model =
+      std::make_shared<const robot::RobotModel>(robot::RobotModel::parse(chain_urdf(dof), "chain.urdf", {}));
+  const std::vector<guard::GuardedCommand> commands = sine_commands(*model, 400);
+  const ScratchDir scratch;
+  const udp::Key key = udp::Key::load(scratch.key_file());
   motor_system::MotorServerOptions options;
   options.port = 0;
-  options.joints = model.dof();
+  options.model = model;
+  options.joints = model->dof();
+  options.key = key;
+  options.initial_positions.assign(model->dof(), 0.0);  // where the upsampler starts
   options.hold_after_s = 60.0;
   motor_system::MotorServer server(options);
   server.start();
   const int fd = connect_to(server.port());
+  const std::optional<udp::Session> session = open_session(fd, key, static_cast<std::uint32_t>(model->dof()));
+  if (!session) {
+    ::close(fd);
+    state.SkipWithError("no welcome from the server within 1 s");
+    return;
+  }
 
   motor_system::UpsamplerOptions up;
   up.upsample = 4;
-  motor_system::SegmentUpsampler upsampler(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.dof())), up);
+  motor_system::SegmentUpsampler upsampler(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model->dof())), up);
   std::vector<std::uint8_t> out;
   std::vector<std::uint8_t> in(65536);
   std::vector<double> round_trips_us;
@@ -131,11 +219,12 @@ void UdpRoundTrip(benchmark::State& state) {
     }
     udp::Packet command;
     command.kind = udp::PacketKind::Command;
+    command.session = session->id;
     command.sequence = ++sequence;
     command.sender_time = point->time;
     command.positions.assign(point->positions.data(), point->positions.data() + point->positions.size());
     command.guard_sequence = point->guard_sequence;
-    udp::encode(command, out);
+    udp::encode_sealed(command, session->key, out);
     if (::send(fd, out.data(), out.size(), 0) != static_cast<ssize_t>(out.size())) {
       state.SkipWithError("send failed");
       break;
@@ -146,8 +235,17 @@ void UdpRoundTrip(benchmark::State& state) {
       break;
     }
     const ssize_t n = ::recv(fd, in.data(), in.size(), 0);
-    const udp::DecodeResult reply = udp::decode(std::span<const std::uint8_t>(in.data(), static_cast<std::size_t>(n)));
-    if (!reply.ok() || reply.packet.status.applied_sequence != sequence) {
+    if (n <= 0) {
+      state.SkipWithError("recv failed");
+      break;
+    }
+    const std::span<const std::uint8_t> datagram(in.data(), static_cast<std::size_t>(n));
+    const udp::DecodeResult reply = udp::decode(datagram);
+    if (!reply.ok() || reply.packet.session != session->id || !udp::authentic(datagram, session->key)) {
+      state.SkipWithError("the server's reply is not an authentic state of the session");
+      break;
+    }
+    if (reply.packet.status.applied_sequence != sequence) {
       state.SkipWithError("the server's state does not answer the command");
       break;
     }
@@ -164,15 +262,17 @@ BENCHMARK(UdpRoundTrip)->Arg(6)->Arg(63)->UseRealTime()->Unit(benchmark::kMicros
 void DriverLink(benchmark::State& state) {
   const int dof = static_cast<int>(state.range(0));
   const std::string urdf = chain_urdf(dof);
-  const auto dir = std::filesystem::temp_directory_path() / ("selfsim_bench_udp_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto urdf_file = dir / "chain.urdf";
+  const ScratchDir scratch;
+  const auto urdf_file = scratch.path() / "chain.urdf";
   std::ofstream(urdf_file) << urdf;
-  const robot::RobotModel model = robot::RobotModel::parse(urdf, "chain.urdf", {});
+  const auto model_ptr = std::make_shared<const robot::RobotModel>(robot::RobotModel::parse(urdf, "chain.urdf", {}));
+  const robot::RobotModel& model = *model_ptr;
 
   motor_system::MotorServerOptions options;
   options.port = 0;
+  options.model = model_ptr;
   options.joints = model.dof();
+  options.key = udp::Key::load(scratch.key_file());
   motor_system::MotorServer server(options);
   server.start();
 
@@ -198,6 +298,7 @@ void DriverLink(benchmark::State& state) {
       if (spec.default_value) args.params.set(spec.name, *spec.default_value);
     }
     args.params.set("port", static_cast<std::int64_t>(server.port()));
+    args.params.set("key", scratch.key_file());
     args.params.set("upsample", std::int64_t{4});
     args.params.set("stats_every_s", kDt);
     auto component = registry.create(args);
@@ -206,7 +307,7 @@ void DriverLink(benchmark::State& state) {
     component->configure(setup);
     auto joint_state = bus.consume<robot::JointState>("bench", "robot.joint_state");
     component->start();
-    guard::CollisionGuard guard(model, guard::adjacent_pairs(model));
+    guard::CollisionGuard guard(model, guard::adjacent_pairs(model), upsampling_guard());
     (void)guard.start(joint_state.latest()->positions);
     const Eigen::VectorXd q0 = joint_state.latest()->positions;
     const auto epoch = Clock::now();
@@ -227,6 +328,11 @@ void DriverLink(benchmark::State& state) {
   }
   if (last_stats.is_null()) {
     state.SkipWithError("the driver emitted no udp_motor_stats");
+    return;
+  }
+  if (last_stats["refused_commands"].get<std::uint64_t>() > 0 ||
+      last_stats["commands_sent"].get<std::uint64_t>() == 0) {
+    state.SkipWithError("the driver refused the guarded commands or sent none");
     return;
   }
   state.counters["rtt_mean_us"] = last_stats["rtt_mean_us"].get<double>();

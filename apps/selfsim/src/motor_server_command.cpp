@@ -1,7 +1,9 @@
 // `selfsim motor-server`: the reference motor controller for actuator.udp_motor (the UDP
-// joint-command protocol of docs/motor_protocol.md). It receives, validates and applies
-// commands, answers with joint state, holds position when commands stop, and on SIGINT,
-// SIGTERM or --duration prints its counters and writes them as JSON.
+// joint-command protocol of docs/motor_protocol.md). It accepts commands only from the
+// sender of an authenticated session (--key FILE, the link key the driver shares), validates
+// and applies them, answers with joint state, holds position when commands stop, and on
+// SIGINT, SIGTERM or --duration prints its counters and writes them as JSON.
+// `--new-key FILE` writes a fresh link key (mode 0600) and exits.
 #include <atomic>
 #include <csignal>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include "commands.hpp"
 #include "selfsim/motor_system/motor_server.hpp"
 #include "selfsim/motor_system/pose_graph.hpp"
+#include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/robot/resource.hpp"
 #include "selfsim/robot/robot_model.hpp"
 
@@ -57,6 +60,9 @@ struct Options {
   std::string applied_log;
   double duration = 0.0;
   std::string start_pose;  // POSEGRAPH[:POSE]
+  std::string key;
+  std::string new_key;
+  bool no_limits = false;
 };
 
 // The joints of a pose graph's pose ("FILE.yaml" for its rest pose, "FILE.yaml:NAME").
@@ -80,7 +86,17 @@ std::vector<double> start_positions(const std::string& spec, const robot::RobotM
   return {q.data(), q.data() + q.size()};
 }
 
+void write_new_key(const std::string& path) {
+  motor_system::udp::write_new_key_file(path);
+  std::cout << "selfsim motor-server: wrote a new link key to " << path
+            << " (mode 0600); give the same file to the server (--key) and to actuator.udp_motor (key)" << std::endl;
+}
+
 void run_server(const Options& options) {
+  if (!options.new_key.empty()) {
+    write_new_key(options.new_key);
+    return;
+  }
   motor_system::MotorServerOptions server_options;
   server_options.bind_address = options.bind;
   server_options.port = static_cast<std::uint16_t>(options.port);
@@ -98,7 +114,18 @@ void run_server(const Options& options) {
   } else if (options.dof == 0) {
     std::cerr << "selfsim motor-server: give the robot (--robot URDF) or the number of joints (--dof N)\n";
     throw Exit{1};
+  } else if (!options.no_limits) {
+    std::cerr << "selfsim motor-server: without --robot URDF it knows no joint limits and would apply any position at "
+                 "any speed; give --robot URDF, or --no-limits to run without them\n";
+    throw Exit{1};
   }
+  server_options.no_limits = options.no_limits;
+  if (options.key.empty()) {
+    std::cerr << "selfsim motor-server: give the link key (--key FILE), the file actuator.udp_motor's `key` names; "
+                 "make one with --new-key FILE\n";
+    throw Exit{1};
+  }
+  server_options.key = motor_system::udp::Key::load(options.key);
 
   std::ofstream applied_log;
   if (!options.applied_log.empty()) {
@@ -113,13 +140,15 @@ void run_server(const Options& options) {
   }
 
   motor_system::MotorServer server(std::move(server_options));
-  std::cout << "selfsim motor-server: listening on udp " << server.bind_address() << ":" << server.port() << " for "
-            << server.joints() << " joints"
-            << (options.robot.empty() ? "" : " (" + options.robot + ", joint limits checked)") << ", holding after "
-            << server.hold_after_s() << " s without commands" << std::endl;
-
   {
+    // The handlers go in before the start line: whoever reads it may stop the server at once.
     ServerStopSignals signals;
+    std::cout << "selfsim motor-server: listening on udp " << server.bind_address() << ":" << server.port() << " for "
+              << server.joints() << " joints"
+              << (options.robot.empty() ? " (no joint limits: --no-limits)"
+                                        : " (" + options.robot + ", joint limits checked)")
+              << ", holding after " << server.hold_after_s() << " s without commands, link key " << options.key
+              << std::endl;
     server.serve(g_stop_server, options.duration);
   }
 
@@ -151,8 +180,9 @@ void add_motor_server_command(CLI::App& app) {
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
   cmd->add_option("--bind", options->bind, "IPv4 address to listen on")->capture_default_str();
-  cmd->add_option("--robot", options->robot, "The robot's URDF: joint count and position limits")
-      ->check(CLI::ExistingFile);
+  auto* robot =
+      cmd->add_option("--robot", options->robot, "The robot's URDF: joint count, position and velocity limits")
+          ->check(CLI::ExistingFile);
   cmd->add_option("--package-path", options->package_paths,
                   "Where the URDF's package://NAME/... resolves: NAME=DIR (repeatable)")
       ->type_name("NAME=DIR");
@@ -167,6 +197,17 @@ void add_motor_server_command(CLI::App& app) {
                   "Start at a pose of a pose graph instead of the neutral configuration: POSEGRAPH.yaml (its rest "
                   "pose) or POSEGRAPH.yaml:POSE")
       ->type_name("FILE[:POSE]");
+  auto* key = cmd->add_option("--key", options->key,
+                              "The link key file it shares with actuator.udp_motor (its `key`): only a driver that "
+                              "has it can open a session")
+                  ->type_name("FILE");
+  cmd->add_option("--new-key", options->new_key,
+                  "Write a fresh random link key to FILE (mode 0600; never overwrites) and exit")
+      ->type_name("FILE")
+      ->excludes(key);
+  cmd->add_flag("--no-limits", options->no_limits,
+                "Run without --robot, so without joint position or velocity limits (any command is applied)")
+      ->excludes(robot);
   cmd->add_option("--duration", options->duration, "Stop after this many seconds (0: run until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

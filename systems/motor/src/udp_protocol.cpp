@@ -45,6 +45,10 @@ class Reader {
   std::uint64_t u64() { return get(8); }
   double f64() { return std::bit_cast<double>(get(8)); }
   void skip(std::size_t n) { at_ += n; }
+  void bytes(std::span<std::uint8_t> out) {
+    std::memcpy(out.data(), in_.data() + at_, out.size());
+    at_ += out.size();
+  }
 
  private:
   std::uint64_t get(int n) {
@@ -60,17 +64,22 @@ std::size_t values_size(PacketKind kind, std::uint32_t joints) {
   const std::size_t n = joints;
   switch (kind) {
     case PacketKind::Hello:
+      return kNonceSize;
     case PacketKind::Heartbeat:
       return 0;
     case PacketKind::Command:
       return 8 * n + kCommandTrailerSize;
     case PacketKind::State:
       return 16 * n + kStateStatusSize;
+    case PacketKind::Welcome:
+      return 2 * kNonceSize + 16 * n + kStateStatusSize;
   }
   return 0;
 }
 
-bool known_kind(std::uint16_t kind) { return kind >= 1 && kind <= 4; }
+bool known_kind(std::uint16_t kind) { return kind >= 1 && kind <= 5; }
+
+bool carries_state(PacketKind kind) { return kind == PacketKind::State || kind == PacketKind::Welcome; }
 
 DecodeResult refuse(PacketError error, std::string detail) {
   DecodeResult r;
@@ -91,6 +100,8 @@ const char* to_string(PacketKind kind) {
       return "heartbeat";
     case PacketKind::State:
       return "state";
+    case PacketKind::Welcome:
+      return "welcome";
   }
   return "unknown";
 }
@@ -127,7 +138,7 @@ std::span<const PacketError> all_packet_errors() {
 }
 
 std::size_t packet_size(PacketKind kind, std::uint32_t joints) {
-  return kHeaderSize + values_size(kind, joints) + kChecksumSize;
+  return kHeaderSize + values_size(kind, joints) + kChecksumSize + kTagSize;
 }
 
 std::uint32_t crc32_of(std::span<const std::uint8_t> bytes) {
@@ -143,15 +154,15 @@ std::uint32_t crc32_of(std::span<const std::uint8_t> bytes) {
 }
 
 void encode(const Packet& packet, std::vector<std::uint8_t>& out) {
-  const bool has_values = packet.kind == PacketKind::Command || packet.kind == PacketKind::State;
+  const bool has_values = packet.kind == PacketKind::Command || carries_state(packet.kind);
   const std::size_t count = has_values ? packet.positions.size() : packet.joints;
   if (count > kMaxJoints) {
     throw Error("a " + std::string(to_string(packet.kind)) + " packet for " + std::to_string(count) +
                 " joints exceeds the protocol's limit of " + std::to_string(kMaxJoints));
   }
-  if (packet.kind == PacketKind::State && packet.velocities.size() != packet.positions.size()) {
-    throw Error("a state packet has " + std::to_string(packet.positions.size()) + " positions but " +
-                std::to_string(packet.velocities.size()) + " velocities");
+  if (carries_state(packet.kind) && packet.velocities.size() != packet.positions.size()) {
+    throw Error("a " + std::string(to_string(packet.kind)) + " packet has " + std::to_string(packet.positions.size()) +
+                " positions but " + std::to_string(packet.velocities.size()) + " velocities");
   }
   const auto joints = static_cast<std::uint32_t>(count);
   out.resize(packet_size(packet.kind, joints));
@@ -159,14 +170,21 @@ void encode(const Packet& packet, std::vector<std::uint8_t>& out) {
   w.bytes(kMagic);
   w.u16(kProtocolVersion);
   w.u16(static_cast<std::uint16_t>(packet.kind));
+  w.u64(packet.session);
   w.u64(packet.sequence);
   w.f64(packet.sender_time);
   w.u32(joints);
-  if (packet.kind == PacketKind::Command) {
+  if (packet.kind == PacketKind::Hello) {
+    w.bytes(packet.driver_nonce);
+  } else if (packet.kind == PacketKind::Command) {
     for (double q : packet.positions) w.f64(q);
     w.u64(packet.guard_sequence);
     w.u32(packet.flags);
-  } else if (packet.kind == PacketKind::State) {
+  } else if (carries_state(packet.kind)) {
+    if (packet.kind == PacketKind::Welcome) {
+      w.bytes(packet.driver_nonce);
+      w.bytes(packet.server_nonce);
+    }
     for (double q : packet.positions) w.f64(q);
     for (double v : packet.velocities) w.f64(v);
     const ControllerStatus& s = packet.status;
@@ -179,9 +197,13 @@ void encode(const Packet& packet, std::vector<std::uint8_t>& out) {
     w.u64(s.duplicates);
     w.u64(s.gaps);
     w.u64(s.malformed);
+    w.u64(s.unauthenticated);
+    w.u64(s.rejected);
   }
   const std::uint32_t crc = crc32_of(std::span<const std::uint8_t>(out.data(), w.at()));
   w.u32(crc);
+  std::fill(out.begin() + static_cast<std::ptrdiff_t>(w.at()), out.end(),
+            std::uint8_t{0});  // the tag: seal() writes it
 }
 
 std::vector<std::uint8_t> encode(const Packet& packet) {
@@ -191,10 +213,10 @@ std::vector<std::uint8_t> encode(const Packet& packet) {
 }
 
 DecodeResult decode(std::span<const std::uint8_t> bytes) {
-  const std::size_t minimum = kHeaderSize + kChecksumSize;
+  const std::size_t minimum = kHeaderSize + kChecksumSize + kTagSize;
   if (bytes.size() < minimum) {
     return refuse(PacketError::TooShort, "a packet of " + std::to_string(bytes.size()) + " bytes is shorter than the " +
-                                             std::to_string(minimum) + "-byte header and checksum");
+                                             std::to_string(minimum) + "-byte header, checksum and tag");
   }
   if (!std::equal(kMagic.begin(), kMagic.end(), bytes.begin())) {
     return refuse(PacketError::BadMagic, "the packet does not start with the magic \"SSMC\"");
@@ -208,10 +230,12 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
   }
   const std::uint16_t kind_value = r.u16();
   if (!known_kind(kind_value)) {
-    return refuse(PacketError::UnknownKind, "packet kind " + std::to_string(kind_value) +
-                                                " is not one of hello (1), command (2), heartbeat (3), state (4)");
+    return refuse(PacketError::UnknownKind,
+                  "packet kind " + std::to_string(kind_value) +
+                      " is not one of hello (1), command (2), heartbeat (3), state (4), welcome (5)");
   }
   const auto kind = static_cast<PacketKind>(kind_value);
+  const std::uint64_t session = r.u64();
   const std::uint64_t sequence = r.u64();
   const double sender_time = r.f64();
   const std::uint32_t joints = r.u32();
@@ -226,8 +250,8 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
                                                    std::to_string(joints) + " joints has " + std::to_string(expected) +
                                                    " bytes, this one has " + std::to_string(bytes.size()));
   }
-  const std::size_t body = expected - kChecksumSize;
-  Reader crc_reader(bytes.subspan(body));
+  const std::size_t body = expected - kChecksumSize - kTagSize;
+  Reader crc_reader(bytes.subspan(body, kChecksumSize));
   const std::uint32_t stated = crc_reader.u32();
   const std::uint32_t actual = crc32_of(bytes.first(body));
   if (stated != actual) {
@@ -237,6 +261,7 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
   DecodeResult result;
   Packet& p = result.packet;
   p.kind = kind;
+  p.session = session;
   p.sequence = sequence;
   p.sender_time = sender_time;
   p.joints = joints;
@@ -252,18 +277,25 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
     }
     return problem;
   };
-  if (kind == PacketKind::Command) {
+  if (kind == PacketKind::Hello) {
+    r.bytes(p.driver_nonce);
+  } else if (kind == PacketKind::Command) {
     if (auto problem = read_values(p.positions, "position"); !problem.empty()) {
       return refuse(PacketError::NonFinite, "the command's " + problem);
     }
     p.guard_sequence = r.u64();
     p.flags = r.u32();
-  } else if (kind == PacketKind::State) {
+  } else if (carries_state(kind)) {
+    if (kind == PacketKind::Welcome) {
+      r.bytes(p.driver_nonce);
+      r.bytes(p.server_nonce);
+    }
+    const std::string whose = "the " + std::string(to_string(kind)) + "'s ";
     if (auto problem = read_values(p.positions, "position"); !problem.empty()) {
-      return refuse(PacketError::NonFinite, "the state's " + problem);
+      return refuse(PacketError::NonFinite, whose + problem);
     }
     if (auto problem = read_values(p.velocities, "velocity"); !problem.empty()) {
-      return refuse(PacketError::NonFinite, "the state's " + problem);
+      return refuse(PacketError::NonFinite, whose + problem);
     }
     ControllerStatus& s = p.status;
     s.flags = r.u32();
@@ -275,6 +307,8 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
     s.duplicates = r.u64();
     s.gaps = r.u64();
     s.malformed = r.u64();
+    s.unauthenticated = r.u64();
+    s.rejected = r.u64();
   }
   return result;
 }

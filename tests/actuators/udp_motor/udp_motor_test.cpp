@@ -1,7 +1,9 @@
 // actuator.udp_motor against a MotorServer in this process on a loopback port, ticked on
 // the real clock: the measured state is published from start(), guarded commands arrive
-// upsampled and on the segments the guard checked, a missing or mismatched server is a
-// clear error, a lost link is reported and its return noticed, states with a NaN and
+// upsampled and on the segments the guard checked, a missing or mismatched server (or
+// one with another key, or a key file that is missing or open to others) is a clear error,
+// a lost link is reported and its return (a new session with a restarted server) noticed,
+// the driver opens a new session before its numbers run out, states with a NaN and
 // commands no guard chained are refused, and a hold keeps sending the last point.
 #include <arpa/inet.h>
 #include <gmock/gmock.h>
@@ -27,6 +29,7 @@
 #include "selfsim/guard/allowed_collisions.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/motor_system/motor_server.hpp"
+#include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/motor_system/udp_protocol.hpp"
 #include "selfsim/plugin/loader.hpp"
 #include "selfsim/robot/joint_state.hpp"
@@ -51,6 +54,19 @@ std::string urdf_file() {
   return path.string();
 }
 
+// The link key file the driver and the servers share, made once per test process.
+std::string key_file() {
+  static const std::string path = [] {
+    const auto file = test_support::scratch_dir("udp_motor") / "link.key";
+    std::filesystem::remove(file);
+    udp::write_new_key_file(file.string());
+    return file.string();
+  }();
+  return path;
+}
+
+udp::Key link_key() { return udp::Key::load(key_file()); }
+
 // A UDP port nothing listens on (bound once, then released).
 std::uint16_t free_port() {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -74,11 +90,13 @@ struct AppliedLog {
   }
 };
 
-std::unique_ptr<motor_system::MotorServer> make_server(AppliedLog* log, std::uint16_t port = 0,
-                                                       std::size_t joints = 3) {
+std::unique_ptr<motor_system::MotorServer> make_server(AppliedLog* log, std::uint16_t port = 0, std::size_t joints = 3,
+                                                       udp::Key key = link_key()) {
   motor_system::MotorServerOptions o;
   o.port = port;
   o.joints = joints;
+  o.no_limits = true;
+  o.key = std::move(key);
   if (joints == 3) o.initial_positions = {kStart[0], kStart[1], kStart[2]};
   if (log) {
     o.on_applied = [log](std::uint64_t sequence, const std::vector<double>& q) {
@@ -117,6 +135,7 @@ struct Rig {
       if (spec.default_value) args.params.set(spec.name, *spec.default_value);
     }
     args.params.set("port", static_cast<std::int64_t>(port));
+    args.params.set("key", key_file());
     args.params.set("connect_timeout_s", 2.0);
     for (const auto& [key, value] : extra.items()) {
       if (value.is_number_integer())
@@ -221,7 +240,8 @@ TEST(UdpMotor, NoServerIsAClearError) {
     FAIL() << "started without a server";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("actuator.udp_motor 'motors': no reply from a motor server at 127.0.0.1:" +
-                                    std::to_string(port) + " within 0.2 s (is `selfsim motor-server` running?)"));
+                                    std::to_string(port) +
+                                    " within 0.2 s (is `selfsim motor-server` running, with the same key?)"));
   }
   EXPECT_FALSE(rig.state.has_value());
 }
@@ -248,10 +268,13 @@ TEST(UdpMotor, ReportsALostLinkAndItsReturn) {
   rig.ticks(50);
   ASSERT_EQ(rig.events("motor_link_lost").size(), 1u);
   EXPECT_EQ(rig.events("motor_link_lost")[0].payload["port"], port);
-  server = make_server(nullptr, port);  // and comes back, counters from zero
+  server = make_server(nullptr, port);  // and comes back, counters from zero, without a session
   rig.ticks(30);
   ASSERT_EQ(rig.events("motor_link_restored").size(), 1u);
   EXPECT_GT(rig.events("motor_link_restored")[0].payload["lost_for_s"].get<double>(), 0.2);
+  // The driver opened a new session with it.
+  EXPECT_EQ(server->stats().sessions, 1u);
+  EXPECT_GT(server->stats().heartbeats, 0u);
 }
 
 TEST(UdpMotor, RefusesACommandNoGuardChainedToWhereTheRobotIs) {
@@ -316,10 +339,11 @@ TEST(UdpMotor, HoldKeepsSendingTheLastPoint) {
 
 namespace {
 
-// A controller that answers the hello properly and every later packet with a NaN velocity.
+// A controller that welcomes the first hello (sealing the welcome with `key`) and answers
+// every later packet (hellos too) with a state or welcome with a NaN velocity.
 class NanServer {
  public:
-  NanServer() {
+  explicit NanServer(udp::Key key = link_key()) : key_(std::move(key)) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -342,23 +366,40 @@ class NanServer {
  private:
   void serve() {
     std::uint64_t sequence = 0;
+    udp::Session session;
     while (!stop_.load()) {
       pollfd p{fd_, POLLIN, 0};
       if (::poll(&p, 1, 20) != 1) continue;
       std::uint8_t buffer[2048];
       sockaddr_in from{};
       socklen_t n = sizeof from;
-      if (::recvfrom(fd_, buffer, sizeof buffer, 0, reinterpret_cast<sockaddr*>(&from), &n) < 0) continue;
+      const ssize_t got = ::recvfrom(fd_, buffer, sizeof buffer, 0, reinterpret_cast<sockaddr*>(&from), &n);
+      if (got < 0) continue;
+      const udp::DecodeResult in = udp::decode(std::span<const std::uint8_t>(buffer, static_cast<std::size_t>(got)));
+      if (!in.ok()) continue;
       udp::Packet s;
       s.kind = udp::PacketKind::State;
       s.sequence = ++sequence;
       s.positions = {kStart[0], kStart[1], kStart[2]};
-      s.velocities = {0.0, sequence == 1 ? 0.0 : std::numeric_limits<double>::quiet_NaN(), 0.0};
+      s.velocities = {0.0, 0.0, 0.0};
       s.status.received = sequence;
-      const auto bytes = udp::encode(s);
+      std::vector<std::uint8_t> bytes;
+      if (sequence > 1) s.velocities[1] = std::numeric_limits<double>::quiet_NaN();
+      if (in.packet.kind == udp::PacketKind::Hello) {
+        s.kind = udp::PacketKind::Welcome;
+        s.driver_nonce = in.packet.driver_nonce;
+        s.server_nonce = udp::random_nonce();
+        session = udp::derive_session(link_key(), s.driver_nonce, s.server_nonce);
+        s.session = session.id;
+        bytes = udp::encode_sealed(s, key_);
+      } else {
+        s.session = session.id;
+        bytes = udp::encode_sealed(s, session.key);
+      }
       ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&from), n);
     }
   }
+  udp::Key key_;
   int fd_ = -1;
   std::uint16_t port_ = 0;
   std::atomic<bool> stop_{false};
@@ -389,4 +430,85 @@ TEST(UdpMotor, SaysSoWhenTheRunIsNotOnTheRealClock) {
   const auto warned = rig.events("udp_motor_not_real_time");
   ASSERT_EQ(warned.size(), 1u);
   EXPECT_GE(warned[0].payload["run_s"].get<double>(), 0.5);
+}
+
+TEST(UdpMotor, AServerWithAnotherKeyIsAClearError) {
+  auto server = make_server(nullptr, 0, 3, udp::Key::generate());
+  Rig rig(server->port(), {{"connect_timeout_s", 0.3}});
+  try {
+    rig.component->start();
+    FAIL() << "started with a server that has another key";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("no reply from a motor server"));
+    EXPECT_THAT(e.what(), HasSubstr("with the same key?"));
+  }
+  EXPECT_GT(server->stats().unauthenticated.at("bad_tag"), 0u);  // its hellos
+  EXPECT_EQ(server->stats().hellos, 0u);
+  EXPECT_FALSE(rig.state.has_value());
+}
+
+TEST(UdpMotor, AWelcomeUnderAnotherKeyIsNotBelieved) {
+  NanServer impostor(udp::Key::generate());  // it knows the protocol, not the key
+  Rig rig(impostor.port(), {{"connect_timeout_s", 0.3}});
+  try {
+    rig.component->start();
+    FAIL() << "took a welcome sealed with another key";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("its welcome does not verify under the key in " + key_file() +
+                                    " (the server has another key)"));
+  }
+  EXPECT_FALSE(rig.state.has_value());
+}
+
+TEST(UdpMotor, AMissingOrOpenKeyFileIsAClearError) {
+  const auto dir = test_support::scratch_dir("udp_motor");
+  auto rig_error = [](const std::string& key) -> std::string {
+    try {
+      Rig rig(1, {{"key", key}});
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  const std::string missing = (dir / "missing.key").string();
+  EXPECT_THAT(rig_error(missing), HasSubstr("actuator.udp_motor 'motors': cannot read the motor link key file '" +
+                                            missing + "': No such file or directory"));
+  const auto open = dir / "open.key";
+  std::filesystem::remove(open);
+  std::filesystem::copy_file(key_file(), open);
+  std::filesystem::permissions(open, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                         std::filesystem::perms::others_read);
+  EXPECT_THAT(rig_error(open.string()), HasSubstr("has permissions 0604, wider than 0600"));
+}
+
+TEST(UdpMotor, OpensANewSessionBeforeItsNumbersRunOut) {
+  AppliedLog applied;
+  auto server = make_server(&applied);
+  Rig rig(server->port(), {{"session_commands", 40}, {"stats_every_s", 0.1}});
+  rig.start();
+  Guard guard(rig.state.latest()->positions);
+  Eigen::Vector3d q = kStart;
+  for (int k = 1; k <= 60; ++k) {
+    q += Eigen::Vector3d(0.002, 0.001, 0.0);
+    rig.commands.publish(guard.submit(q));
+    rig.tick();
+  }
+  rig.ticks(15);
+  // 240 points at 40 a session: several sessions, and no number near the end of one.
+  const motor_system::MotorServerStats stats = server->stats();
+  EXPECT_GE(stats.sessions, 4u);
+  EXPECT_EQ(stats.unauthenticated_total(), 0u);
+  EXPECT_EQ(stats.rejected_total(), 0u);
+  const auto entries = applied.copy();
+  ASSERT_FALSE(entries.empty());
+  std::uint64_t highest = 0;
+  for (const auto& [sequence, positions] : entries) highest = std::max(highest, sequence);
+  EXPECT_LT(highest, 40u + 20u);
+  EXPECT_TRUE(entries.back().second == q);  // every segment played to its end
+  EXPECT_TRUE(rig.events("udp_motor_refused_command").empty());
+  EXPECT_TRUE(rig.events("motor_link_lost").empty());
+  const auto reported = rig.events("udp_motor_stats");
+  ASSERT_FALSE(reported.empty());
+  EXPECT_GE(reported.back().payload["sessions"].get<int>(), 3);
+  EXPECT_EQ(reported.back().payload["unauthenticated"]["bad_tag"], 0);
 }

@@ -3,7 +3,8 @@
 // actuator.virtual_robot, on the real clock. The guard starts from the pose the server
 // measured, every movement plays through the guard, the server applies the commands in
 // order, and the virtual world, following the measured joints, sees red pushed off and
-// blue turn on.
+// blue turn on. The link key is made for the test (the demo's configs/motor_link.key is
+// each user's own).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 
 #include "../../support/events.hpp"
 #include "../../support/files.hpp"
+#include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/runtime/runtime.hpp"
 #include "server_process.hpp"
 
@@ -31,8 +33,12 @@ const std::string kSource = SELFSIM_SOURCE_DIR;
 TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
   const fs::path dir = test_support::scratch_dir("motor_udp");
   const fs::path stats = dir / "stats.json";
+  const fs::path key = dir / "motor_link.key";
+  fs::remove(key);
+  motor_system::udp::write_new_key_file(key.string());
   test_support::ServerProcess server({"--robot", kSource + "/configs/robots/leo/leo.urdf", "--start-pose",
-                                      kSource + "/configs/robots/leo/posegraph.yaml", "--stats-json", stats.string()});
+                                      kSource + "/configs/robots/leo/posegraph.yaml", "--stats-json", stats.string(),
+                                      "--key", key.string()});
   ASSERT_NE(server.port(), 0) << server.first_line();
 
   // The demo with the server's port, one movement of the repertoire, and time for the
@@ -42,6 +48,8 @@ TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
   config = std::regex_replace(config, std::regex("play: \\[[^\\]]*\\]"), "play: [nod]");
   config = std::regex_replace(config, std::regex("duration_s: 75"), "duration_s: 14");
   config = std::regex_replace(config, std::regex("(robots|worlds)/"), kSource + "/configs/$1/");
+  ASSERT_NE(config.find("key: motor_link.key"), std::string::npos);
+  config = std::regex_replace(config, std::regex("key: motor_link\\.key"), "key: " + key.string());
   std::ofstream(dir / "config.yaml") << config;
 
   EventLog log;
@@ -70,5 +78,8 @@ TEST(MotorUdpDemo, DrivesASeparateMotorServerThroughTheGuard) {
   const nlohmann::json counters = nlohmann::json::parse(read_text(stats));
   EXPECT_GT(counters["applied"].get<int>(), 1000) << counters.dump();
   EXPECT_EQ(counters["stale"], 0) << counters.dump();
+  EXPECT_EQ(counters["unauthenticated_total"], 0) << counters.dump();
+  EXPECT_EQ(counters["rejected_total"], 0) << counters.dump();
+  EXPECT_EQ(counters["sessions"], 1) << counters.dump();
   fs::remove_all(dir);
 }
