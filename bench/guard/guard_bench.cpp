@@ -3,20 +3,25 @@
 // pose of a workload once per run (Iterations = poses); per-call times give the median
 // and 99th percentile; the summary prints the ratio guard / FCL and the agreement of
 // verdicts (random and collision-free poses, margin 0: true contact, as FCL checks).
+// --summary-json OUT writes one robot's figures as JSON, to compare them run to run.
 #include <benchmark/benchmark.h>
 
 #include <fcl/fcl.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <random>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "selfsim/guard/allowed_collisions.hpp"
 #include "selfsim/guard/collision_guard.hpp"
+#include "selfsim/guard/srdf.hpp"
 #include "selfsim/robot/robot_model.hpp"
 
 using namespace selfsim;
@@ -121,6 +126,7 @@ struct Robot {
   std::unique_ptr<robot::RobotModel> model;
   std::unique_ptr<guard::CollisionGuard> guard;         // margin 0: true contact, like FCL
   std::unique_ptr<guard::CollisionGuard> stream_guard;  // the guard's default margin
+  std::string summary_json;                             // --summary-json: where its figures go
   std::unique_ptr<FclChecker> fcl;
   std::vector<Eigen::VectorXd> random, free, stream;
   std::size_t random_collisions = 0;
@@ -266,62 +272,138 @@ void register_robot(Robot& r) {
     add(
         "stream", "fcl", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->fcl->in_collision(rp->stream[i], false)); },
         r.stream.size());
+    // Like for like: the guard at margin 0 on each stream pose afresh, as FCL checks it.
+    add(
+        "stream-pose", "guard", [rp](std::size_t i) { benchmark::DoNotOptimize(rp->guard->check_pose(rp->stream[i])); },
+        r.stream.size());
   }
+}
+
+double ratio(const Timing& g, const Timing& f) { return f.median > 0 ? g.median / f.median : 0.0; }
+
+// FCL checks every pose at margin 0; the stream row's guard checks the motion from the
+// previous command at its own margin, the stream-pose row's each pose at margin 0.
+const char* const kWorkloads[] = {"random", "free", "stream", "stream-pose"};
+Timing fcl_timing(const Robot& r, const std::string& workload) {
+  return timings[r.name + "/" + (workload == "stream-pose" ? "stream" : workload) + "/fcl"];
 }
 
 void print_summary() {
   std::printf("\n== collision guard vs FCL (median / p99 microseconds per pose or command) ==\n");
+  std::printf(
+      "FCL checks each pose afresh at margin 0 (random: up to the first contact; free, stream: every pair).\n"
+      "The guard: random, free and stream-pose check each pose at margin 0; stream checks the motion from the\n"
+      "previous command to the new one at its default margin, reusing its bounds (the real workload).\n");
   for (const auto& r : robots) {
     std::printf(
         "%s: %zu dof, %zu bodies, %zu checked pairs; %zu random poses (%zu in contact by FCL), %zu free, %zu stream "
         "commands\n",
         r->name.c_str(), r->model->dof(), r->guard->bodies().size(), r->guard->checked_self_pairs().size(),
         r->random.size(), r->random_collisions, r->free.size(), r->stream.size());
-    std::printf("  %-8s %10s %10s %10s %10s %8s  %s\n", "workload", "guard med", "guard p99", "fcl med", "fcl p99",
+    std::printf("  %-11s %10s %10s %10s %10s %8s  %s\n", "workload", "guard med", "guard p99", "fcl med", "fcl p99",
                 "ratio", "agreement");
-    for (const char* w : {"random", "free", "stream"}) {
+    for (const std::string w : kWorkloads) {
       const std::string k = r->name + "/" + w + "/";
       if (!timings.count(k + "guard")) continue;
-      const Timing g = timings[k + "guard"], f = timings[k + "fcl"];
+      const Timing g = timings[k + "guard"], f = fcl_timing(*r, w);
       std::string agreement;
-      if (std::string(w) == "random") {
+      if (w == "random") {
         char buf[128];
         std::snprintf(buf, sizeof buf, "%.2f %% (%zu/%zu; worst disagreement %.2f mm from contact)",
                       100.0 * static_cast<double>(r->agree_random) / static_cast<double>(r->random.size()),
                       r->agree_random, r->random.size(), 1000 * r->worst_disagreement);
         agreement = buf;
-      } else if (std::string(w) == "free") {
+      } else if (w == "free") {
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.2f %% (%zu/%zu)",
                       100.0 * static_cast<double>(r->agree_free) / static_cast<double>(r->free.size()), r->agree_free,
                       r->free.size());
         agreement = buf;
-      } else {
+      } else if (w == "stream") {
         char buf[192];
         const auto& st = r->stream_guard->stats();
         const double n = static_cast<double>(r->stream.size());
-        std::snprintf(
-            buf, sizeof buf,
-            "guard margin %.3f m, %zu rejected; per command %.1f GJK, %.1f pairs skipped, %.2f motion samples",
-            r->stream_guard->options().margin, r->stream_rejected, static_cast<double>(st.narrow_phase) / n,
-            static_cast<double>(st.pairs_skipped) / n, static_cast<double>(st.motion_samples) / n);
+        std::snprintf(buf, sizeof buf,
+                      "guard margin %.3f m, %zu rejected; per command %.1f narrow-phase queries, %.1f pairs skipped, "
+                      "%.2f motion samples",
+                      r->stream_guard->options().margin, r->stream_rejected, static_cast<double>(st.narrow_phase) / n,
+                      static_cast<double>(st.pairs_skipped) / n, static_cast<double>(st.motion_samples) / n);
         agreement = buf;
+      } else {
+        agreement = "guard margin 0, each pose afresh (like for like)";
       }
-      std::printf("  %-8s %10.2f %10.2f %10.2f %10.2f %8.2f  %s\n", w, g.median, g.p99, f.median, f.p99,
-                  f.median > 0 ? g.median / f.median : 0.0, agreement.c_str());
+      std::printf("  %-11s %10.2f %10.2f %10.2f %10.2f %8.2f  %s\n", w.c_str(), g.median, g.p99, f.median, f.p99,
+                  ratio(g, f), agreement.c_str());
     }
   }
 }
 
-std::unique_ptr<Robot> make_robot(const std::string& urdf, const robot::PackagePaths& packages) {
-  auto r = std::make_unique<Robot>();
+// {"random": {"guard_median_us", "guard_p99_us", "fcl_median_us", "fcl_p99_us", "ratio",
+// "agreement"}, "free": {...}, "stream": {...}, "stream-pose": {...}}, with what describes
+// the run. Agreement is a fraction (random, free), null for the stream rows.
+void write_summary_json(const Robot& r, const std::string& machine) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "{\n  \"robot\": \"" << r.name << "\",\n  \"dof\": " << r.model->dof()
+      << ",\n  \"bodies\": " << r.guard->bodies().size()
+      << ",\n  \"checked_pairs\": " << r.guard->checked_self_pairs().size()
+      << ",\n  \"poses\": {\"random\": " << r.random.size() << ", \"free\": " << r.free.size()
+      << ", \"stream\": " << r.stream.size() << "},\n  \"stream_rejected\": " << r.stream_rejected
+      << ",\n  \"stream_margin_m\": " << r.stream_guard->options().margin << ",\n  \"machine\": \"" << machine << "\"";
+  for (const std::string w : kWorkloads) {
+    const std::string k = r.name + "/" + w + "/";
+    if (!timings.count(k + "guard")) continue;
+    const Timing g = timings[k + "guard"], f = fcl_timing(r, w);
+    std::string agreement = "null";
+    if (w == "random" || w == "free") {
+      const double n = static_cast<double>(w == "random" ? r.random.size() : r.free.size());
+      agreement = std::to_string(static_cast<double>(w == "random" ? r.agree_random : r.agree_free) / n);
+    }
+    out << ",\n  \"" << w << "\": {\"guard_median_us\": " << g.median << ", \"guard_p99_us\": " << g.p99
+        << ", \"fcl_median_us\": " << f.median << ", \"fcl_p99_us\": " << f.p99 << ", \"ratio\": " << ratio(g, f)
+        << ", \"agreement\": " << agreement << "}";
+  }
+  out << "\n}\n";
+  std::ofstream file(r.summary_json);
+  file << out.str();
+  if (!file) std::fprintf(stderr, "bench_guard: could not write %s\n", r.summary_json.c_str());
+}
+
+// The model from its collision geometry only: <visual> elements are dropped before
+// parsing, so a missing visual mesh (Baxter's pedestal) does not stop the benchmark.
+robot::RobotModel load_collision_model(const std::string& urdf, const robot::PackagePaths& packages) {
+  std::ifstream in(urdf);
+  if (!in) throw std::runtime_error("cannot read " + urdf);
+  std::stringstream text;
+  text << in.rdbuf();
+  static const std::regex visual(R"(<visual[\s>][\s\S]*?</visual>)");
   robot::LoadOptions load;
   load.package_paths = packages;
-  r->model = std::make_unique<robot::RobotModel>(robot::RobotModel::load(urdf, load));
+  return robot::RobotModel::parse(std::regex_replace(text.str(), visual, ""), urdf,
+                                  std::filesystem::path(urdf).parent_path(), load);
+}
+
+struct RobotArgs {
+  std::string urdf;
+  robot::PackagePaths packages;
+  std::vector<std::string> srdfs;
+  std::string summary_json;
+};
+
+std::unique_ptr<Robot> make_robot(const RobotArgs& args) {
+  const std::string& urdf = args.urdf;
+  auto r = std::make_unique<Robot>();
+  r->model = std::make_unique<robot::RobotModel>(load_collision_model(urdf, args.packages));
   r->name = r->model->name();
+  r->summary_json = args.summary_json;
   guard::AllowedCollisions allowed = guard::adjacent_pairs(*r->model);
+  // The robot's SRDF when given (as MoveIt would check it); else its allowed file, or the
+  // set `selfsim guard allowed` would compute.
+  for (const auto& srdf : args.srdfs) allowed.merge(guard::load_srdf_disabled_collisions(srdf));
   const auto file = guard::default_allowed_file(urdf);
-  if (std::filesystem::exists(file)) {
+  if (!args.srdfs.empty()) {
+    // nothing more
+  } else if (std::filesystem::exists(file)) {
     allowed.merge(guard::load_allowed_collisions(file).allowed);
   } else {
     std::fprintf(stderr, "%s: no %s; computing the allowed set (10000 samples)\n", r->name.c_str(), file.c_str());
@@ -340,21 +422,37 @@ std::unique_ptr<Robot> make_robot(const std::string& urdf, const robot::PackageP
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  std::vector<std::pair<std::string, robot::PackagePaths>> urdfs;
-  urdfs.emplace_back(std::string(SELFSIM_SOURCE_DIR) + "/configs/robots/leo/leo.urdf", robot::PackagePaths{});
+  std::vector<RobotArgs> urdfs;
+  urdfs.push_back({std::string(SELFSIM_SOURCE_DIR) + "/configs/robots/leo/leo.urdf", {}, {}, {}});
+  std::string machine;
+  bool leo = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--urdf" && i + 1 < argc) {
-      urdfs.emplace_back(argv[++i], robot::PackagePaths{});
+      urdfs.push_back({argv[++i], {}, {}, {}});
     } else if (a == "--package-path" && i + 1 < argc && urdfs.size() > 1) {
-      robot::add_package_path(urdfs.back().second, argv[++i]);
+      robot::add_package_path(urdfs.back().packages, argv[++i]);
+    } else if (a == "--srdf" && i + 1 < argc && urdfs.size() > 1) {
+      urdfs.back().srdfs.emplace_back(argv[++i]);
+    } else if (a == "--summary-json" && i + 1 < argc) {
+      urdfs.back().summary_json = argv[++i];
+    } else if (a == "--machine" && i + 1 < argc) {
+      machine = argv[++i];
+    } else if (a == "--no-leo") {
+      leo = false;
     } else {
-      std::fprintf(stderr, "usage: bench_guard [benchmark flags] [--urdf FILE [--package-path NAME=DIR]...]...\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_guard [benchmark flags] [--no-leo] [--machine TEXT] [--summary-json OUT]\n"
+          "                   [--urdf FILE [--package-path NAME=DIR]... [--srdf FILE]... [--summary-json OUT]]...\n"
+          "  --summary-json after --urdf: that robot's figures; before any --urdf: Leo's\n"
+          "  --machine: a description of the machine, written into the summaries\n");
       return 2;
     }
   }
+  if (!leo) urdfs.erase(urdfs.begin());
   try {
-    for (const auto& [urdf, packages] : urdfs) robots.push_back(make_robot(urdf, packages));
+    for (const auto& args : urdfs) robots.push_back(make_robot(args));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_guard: %s\n", e.what());
     return 1;
@@ -363,5 +461,8 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   print_summary();
+  for (const auto& r : robots) {
+    if (!r->summary_json.empty()) write_summary_json(*r, machine);
+  }
   return 0;
 }

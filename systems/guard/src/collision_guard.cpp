@@ -65,6 +65,7 @@ void CollisionGuard::add_object(const WorldObject& def) {
   o.margin = def.margin >= 0 ? def.margin : impl_->options.world_margin;
   o.bt = to_bt(def.pose);
   o.lb.assign(impl_->infos.size(), -kInf);  // unknown: measured on the next submit
+  o.direction.assign(impl_->infos.size(), btVector3(0, 0, 0));
   impl_->refresh_object_skips(o);
   impl_->objects.push_back(std::move(o));
 }

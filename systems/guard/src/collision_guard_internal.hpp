@@ -26,9 +26,11 @@
 #include <utility>
 #include <vector>
 
+#include "hull_support.hpp"
 #include "motion_check.hpp"
 #include "selfsim/guard/collision_guard.hpp"
 #include "selfsim/util/nearest.hpp"
+#include "separation.hpp"
 
 namespace selfsim::guard {
 
@@ -47,7 +49,10 @@ struct ShapeData {
   std::shared_ptr<const ConvexHull> hull;  // meshes only
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;
-  double core_margin = 0.0;  // Bullet's own margin of the shape (a sphere's radius; else 0)
+  double core_margin = 0.0;                   // Bullet's own margin of the shape (a sphere's radius; else 0)
+  const HillClimbHullShape* climb = nullptr;  // the shape, when it climbs (a large hull)
+
+  [[nodiscard]] SupportShape support() const { return {shape.get(), climb, core_margin}; }
 };
 
 inline ShapeData make_box(const Eigen::Vector3d& size, const std::string& what) {
@@ -83,14 +88,19 @@ inline ShapeData make_sphere(double radius, const std::string& what) {
 
 inline ShapeData make_hull(std::shared_ptr<const ConvexHull> hull) {
   ShapeData s;
-  std::vector<btVector3> pts;
-  pts.reserve(hull->vertices.size());
   Eigen::AlignedBox3d box;
-  for (const auto& v : hull->vertices) {
-    pts.emplace_back(v.x(), v.y(), v.z());
-    box.extend(v);
+  for (const auto& v : hull->vertices) box.extend(v);
+  std::shared_ptr<btConvexHullShape> shape;
+  if (hull->vertices.size() >= HullSupport::kClimbFrom) {
+    auto climbing = std::make_shared<HillClimbHullShape>(*hull);
+    s.climb = climbing.get();
+    shape = std::move(climbing);
+  } else {
+    std::vector<btVector3> pts;
+    pts.reserve(hull->vertices.size());
+    for (const auto& v : hull->vertices) pts.emplace_back(v.x(), v.y(), v.z());
+    shape = std::make_shared<btConvexHullShape>(&pts[0][0], static_cast<int>(pts.size()), sizeof(btVector3));
   }
-  auto shape = std::make_shared<btConvexHullShape>(&pts[0][0], static_cast<int>(pts.size()), sizeof(btVector3));
   shape->setMargin(0.0);
   s.shape = shape;
   s.centre = box.center();
@@ -143,7 +153,9 @@ inline int axis_kind_of(const Eigen::Vector3d& axis) {
   return -1;
 }
 
-struct CollisionGuard::Impl {
+// Hidden: nothing outside the library calls it, so its calls to itself need not go through
+// the PLT (the motion check's per-pair steps are small and called for every pair).
+struct __attribute__((visibility("hidden"))) CollisionGuard::Impl {
   const robot::RobotModel* model = nullptr;
   AllowedCollisions allowed;
   GuardOptions options;
@@ -194,14 +206,16 @@ struct CollisionGuard::Impl {
     std::uint32_t ia, ib;
   };
   std::vector<SelfPair> pairs;
+  std::vector<btVector3> pair_direction;  // per pair: its last proving direction (bounded())
 
   struct Object {
     WorldObject def;
     ShapeData shape;
     btTransform bt;
     double margin = 0.0;
-    std::vector<double> lb;  // stream: lower bound per robot body at the last safe pose
-    std::vector<char> skip;  // allowed contact per robot body
+    std::vector<double> lb;            // stream: lower bound per robot body at the last safe pose
+    std::vector<char> skip;            // allowed contact per robot body
+    std::vector<btVector3> direction;  // per robot body: its last proving direction (bounded_object())
   };
   std::vector<Object> objects;
   std::set<std::pair<std::string, std::string>, std::less<>> allowed_contacts;  // (link, object)
@@ -315,6 +329,7 @@ struct CollisionGuard::Impl {
         pairs.push_back({a, b, 0, 0});
       }
     }
+    pair_direction.assign(pairs.size(), btVector3(0, 0, 0));
     // Prefix offsets, and each pair's part of its paths below the lowest common ancestor.
     path_off.resize(infos.size());
     std::size_t off = 0;
@@ -496,6 +511,38 @@ struct CollisionGuard::Impl {
     return signed_distance(shapes[a], body_bt[a], o.shape, o.bt);
   }
 
+  // Self pair p's signed distance with body transforms T, or a lower bound on it when one
+  // at least `threshold` is proven (proven_separation, warm-started from the pair's last
+  // proving direction): enough wherever the distance serves as a lower bound or is
+  // compared with a threshold. Nothing when Bullet's query failed.
+  std::optional<double> bounded(std::uint32_t p, const std::vector<btTransform>& T, double threshold) {
+    ++stats.narrow_phase;
+    const SelfPair& pair = pairs[p];
+    const ShapeData &sa = shapes[pair.a], &sb = shapes[pair.b];
+    const btVector3 ca = T[pair.a](btVector3(sa.centre.x(), sa.centre.y(), sa.centre.z()));
+    const btVector3 cb = T[pair.b](btVector3(sb.centre.x(), sb.centre.y(), sb.centre.z()));
+    if (auto bound =
+            proven_separation(sa.support(), T[pair.a], sb.support(), T[pair.b], ca, cb, threshold, pair_direction[p])) {
+      return bound;
+    }
+    return signed_distance(sa, T[pair.a], sb, T[pair.b]);
+  }
+
+  // The same for body a and world object k.
+  std::optional<double> bounded_object(std::size_t k, std::uint32_t a, const std::vector<btTransform>& T,
+                                       double threshold) {
+    ++stats.narrow_phase;
+    Object& o = objects[k];
+    const ShapeData& sa = shapes[a];
+    const btVector3 ca = T[a](btVector3(sa.centre.x(), sa.centre.y(), sa.centre.z()));
+    const btVector3 co = o.bt(btVector3(o.shape.centre.x(), o.shape.centre.y(), o.shape.centre.z()));
+    if (auto bound =
+            proven_separation(sa.support(), T[a], o.shape.support(), o.bt, ca, co, threshold, o.direction[a])) {
+      return bound;
+    }
+    return signed_distance(sa, T[a], o.shape, o.bt);
+  }
+
   Verdict self_verdict(std::size_t a, std::size_t b, double d, double m, double s) const {
     return Verdict::make_collision(VerdictKind::SelfCollision, infos[a].name, infos[b].name, d, m, s);
   }
@@ -554,24 +601,28 @@ struct CollisionGuard::Impl {
 
   // --- pose check (stateless) -------------------------------------------------------------
   Verdict collisions_at_current(double self_margin) {
-    for (const auto& p : pairs) {
-      if (sphere_gap(p.a, p.b) >= self_margin) {
+    for (std::uint32_t i = 0; i < pairs.size(); ++i) {
+      const SelfPair& p = pairs[i];
+      // sphere_gap(a, b) >= m, squared (no square root): both sides are >= 0.
+      const double reach = shapes[p.a].radius + shapes[p.b].radius + self_margin;
+      if ((body_centres[p.a] - body_centres[p.b]).squaredNorm() >= reach * reach) {
         ++stats.pairs_skipped;
         continue;
       }
-      const std::optional<double> d = exact(p.a, p.b);
+      const std::optional<double> d = bounded(i, body_bt, self_margin);
       if (!d) return failed_query_verdict(p.a, -1, p.b, 1.0);
       if (*d < self_margin) return self_verdict(p.a, p.b, *d, self_margin, 1.0);
     }
-    for (auto& o : objects) {
-      for (std::size_t a = 0; a < infos.size(); ++a) {
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      const Object& o = objects[k];
+      for (std::uint32_t a = 0; a < infos.size(); ++a) {
         if (o.skip[a]) continue;
         if (object_gap(a, o) >= o.margin) {
           ++stats.pairs_skipped;
           continue;
         }
-        const std::optional<double> d = exact_object(a, o);
-        if (!d) return failed_query_verdict(a, static_cast<std::int64_t>(&o - objects.data()), 0, 1.0);
+        const std::optional<double> d = bounded_object(k, a, body_bt, o.margin);
+        if (!d) return failed_query_verdict(a, static_cast<std::int64_t>(k), 0, 1.0);
         if (*d < o.margin) return world_verdict(a, o, *d, 1.0);
       }
     }
@@ -643,8 +694,6 @@ struct CollisionGuard::Impl {
   std::optional<Verdict> measure_active_pair(Active& pair, double s_next, const std::vector<btTransform>& transforms);
   bool retire_if_certified(const Active& pair, std::vector<double>& target_self_pair_bounds,
                            std::vector<std::vector<double>>& target_world_pair_bounds);
-  std::optional<double> exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a,
-                                       std::int32_t object_index, std::uint32_t b);
 
   void refresh_object_skips(Object& o) {
     o.skip.assign(infos.size(), 0);

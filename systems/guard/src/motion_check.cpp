@@ -107,11 +107,35 @@ void CollisionGuard::Impl::compute_tight_sweep_bounds(std::size_t body, const Mo
 
 std::optional<Verdict> CollisionGuard::Impl::certify_self_pairs(const MotionQuery& query,
                                                                 std::vector<double>& target_bounds) {
+  const double m = query.self_margin;
+  // Plain pointers: the compiler cannot tell the stores below from the vectors' own.
+  const SelfPair* pair_data = pairs.data();
+  const double* start_bounds = query.start_self_pair_bounds.data();
+  const double* crude_prefix = Dc_pref.data();
+  const double* displacement = e_body.data();
+  double* out = target_bounds.data();
+  std::size_t skipped = 0;
   for (std::uint32_t p = 0; p < pairs.size(); ++p) {
+    if (query.sweep) {
+      // The common case in a stream, inline (certify_self_pair_along_motion's first test):
+      // the crude sweep bound clears the pair.
+      const SelfPair& pair = pair_data[p];
+      const double distance_bound = start_bounds[p];
+      const double crude = crude_prefix[pair.ia] + crude_prefix[pair.ib];
+      if (distance_bound - crude >= m) {
+        ++skipped;
+        out[p] = distance_bound - std::min(displacement[pair.a] + displacement[pair.b], crude);
+        continue;
+      }
+    }
     std::optional<Verdict> collision = query.sweep ? certify_self_pair_along_motion(p, query, target_bounds)
                                                    : check_self_pair_at_target(p, query, target_bounds);
-    if (collision) return collision;
+    if (collision) {
+      stats.pairs_skipped += skipped;
+      return collision;
+    }
   }
+  stats.pairs_skipped += skipped;
   return std::nullopt;
 }
 
@@ -124,25 +148,33 @@ std::optional<Verdict> CollisionGuard::Impl::certify_self_pair_along_motion(std:
   const std::uint32_t a = pair.a, b = pair.b;
   const double m = query.self_margin;
   double distance_bound = query.start_self_pair_bounds[pair_index];
-  const double D = self_pair_sweep_bound(pair, distance_bound, m, query);
+  double D = Dc_pref[pair.ia] + Dc_pref[pair.ib];
+  const bool crude_fails = distance_bound - D < m;
+  if (crude_fails) {
+    // The bounding spheres' gap at q0 first: the stored bound only decays from command
+    // to command, and the gap costs one square root where the tight sweep bound costs
+    // one per joint of both bodies.
+    const std::vector<Eigen::Vector3d>& centres0 = query.start_body_centres;
+    distance_bound = std::max(distance_bound, (centres0[a] - centres0[b]).norm() - shapes[a].radius - shapes[b].radius);
+  }
+  if (distance_bound - D < m) D = self_pair_sweep_bound(pair, distance_bound, m, query);
   // How much the distance can have dropped from q0 to q1: both bodies' rigid
   // displacements; the relative sweep bound bounds it too.
   const double e = std::min(e_body[a] + e_body[b], D);
-  if (distance_bound - D >= m) {  // the common case in a stream: no square root
+  if (distance_bound - D >= m && !crude_fails) {  // only when called on its own: see certify_self_pairs
     ++stats.pairs_skipped;
     target_bounds[pair_index] = distance_bound - e;
     return std::nullopt;
   }
-  const std::vector<Eigen::Vector3d>& centres0 = query.start_body_centres;
   const double target_sphere_gap = (centres1[a] - centres1[b]).norm() - shapes[a].radius - shapes[b].radius;
-  distance_bound = std::max(distance_bound, (centres0[a] - centres0[b]).norm() - shapes[a].radius - shapes[b].radius);
   if (distance_bound - D >= m) {
     ++stats.pairs_skipped;
     target_bounds[pair_index] = std::max(distance_bound - e, target_sphere_gap);
     return std::nullopt;
   }
   if (distance_bound < m) {
-    const std::optional<double> measured = exact_distance(query.start_body_transforms, a, -1, b);
+    // Enough to know whether it clears m over the whole segment (below that, exact).
+    const std::optional<double> measured = bounded(pair_index, query.start_body_transforms, m + D);
     if (!measured) return failed_query_verdict(a, -1, b, 0.0);
     distance_bound = *measured;
     if (distance_bound < m) return self_verdict(a, b, distance_bound, m, 0.0);
@@ -161,7 +193,8 @@ std::optional<Verdict> CollisionGuard::Impl::certify_self_pair_along_motion(std:
 double CollisionGuard::Impl::self_pair_sweep_bound(const SelfPair& pair, double distance_bound, double m,
                                                    const MotionQuery& query) {
   double D = Dc_pref[pair.ia] + Dc_pref[pair.ib];
-  if (distance_bound - D < m) {
+  const bool crude_fails = distance_bound - D < m;
+  if (crude_fails) {
     compute_tight_sweep_bounds(pair.a, query);
     compute_tight_sweep_bounds(pair.b, query);
     D = D_pref[pair.ia] + D_pref[pair.ib];
@@ -184,7 +217,7 @@ std::optional<Verdict> CollisionGuard::Impl::check_self_pair_at_target(std::uint
     target_bounds[pair_index] = bound;
     return std::nullopt;
   }
-  const std::optional<double> d = exact_distance(bt1, a, -1, b);
+  const std::optional<double> d = bounded(pair_index, bt1, m);
   if (!d) return failed_query_verdict(a, -1, b, 1.0);
   if (*d < m) return self_verdict(a, b, *d, m, 1.0);
   target_bounds[pair_index] = *d;
@@ -235,8 +268,7 @@ std::optional<Verdict> CollisionGuard::Impl::certify_world_pair_along_motion(std
     return std::nullopt;
   }
   if (distance_bound < m) {
-    const std::optional<double> measured =
-        exact_distance(query.start_body_transforms, a, static_cast<std::int32_t>(object_index), 0);
+    const std::optional<double> measured = bounded_object(object_index, a, query.start_body_transforms, m + D);
     if (!measured) return failed_query_verdict(a, static_cast<std::int64_t>(object_index), 0, 0.0);
     distance_bound = *measured;
     if (distance_bound < m) return world_verdict(a, world_object, distance_bound, 0.0);
@@ -265,7 +297,7 @@ std::optional<Verdict> CollisionGuard::Impl::check_world_pair_at_target(std::siz
     target_bounds[a] = bound;
     return std::nullopt;
   }
-  const std::optional<double> d = exact_distance(bt1, a, static_cast<std::int32_t>(object_index), 0);
+  const std::optional<double> d = bounded_object(object_index, a, bt1, m);
   if (!d) return failed_query_verdict(a, static_cast<std::int64_t>(object_index), 0, 1.0);
   if (*d < m) return world_verdict(a, world_object, *d, 1.0);
   target_bounds[a] = *d;
@@ -358,7 +390,11 @@ std::optional<Verdict> CollisionGuard::Impl::advance_active_pairs_to(
 std::optional<Verdict> CollisionGuard::Impl::measure_active_pair(Active& pair, double s_next,
                                                                  const std::vector<btTransform>& transforms) {
   const std::uint32_t b = pair.object < 0 ? pairs[pair.index].b : 0;
-  const std::optional<double> d = exact_distance(transforms, pair.a, pair.object, b);
+  // Enough to know whether the pair clears m up to the end (retire_if_certified).
+  const double threshold = pair.m + pair.D * (1.0 - s_next);
+  const std::optional<double> d =
+      pair.object < 0 ? bounded(pair.index, transforms, threshold)
+                      : bounded_object(static_cast<std::size_t>(pair.object), pair.a, transforms, threshold);
   if (!d) return failed_query_verdict(pair.a, pair.object, b, s_next);
   if (*d < pair.m) {
     if (pair.object < 0) return self_verdict(pair.a, b, *d, pair.m, s_next);
@@ -382,16 +418,6 @@ bool CollisionGuard::Impl::retire_if_certified(const Active& pair, std::vector<d
     target_world_pair_bounds[static_cast<std::size_t>(pair.object)][pair.index] = out;
   }
   return true;
-}
-
-// The signed distance of body a, with body transforms `transforms`, to body b (object
-// index -1) or to that world object; nothing when the query failed (signed_distance).
-std::optional<double> CollisionGuard::Impl::exact_distance(const std::vector<btTransform>& transforms, std::uint32_t a,
-                                                           std::int32_t object_index, std::uint32_t b) {
-  ++stats.narrow_phase;
-  if (object_index < 0) return signed_distance(shapes[a], transforms[a], shapes[b], transforms[b]);
-  return signed_distance(shapes[a], transforms[a], objects[static_cast<std::size_t>(object_index)].shape,
-                         objects[static_cast<std::size_t>(object_index)].bt);
 }
 
 }  // namespace selfsim::guard

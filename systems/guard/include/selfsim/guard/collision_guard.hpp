@@ -55,7 +55,8 @@
 // World objects use the whole D_A (they do not move with the robot).
 //
 // Streams. Consecutive commands are close: the guard keeps, per pair, a lower bound on its
-// distance at the last approved pose (the exact distance where it measured one). A new
+// distance at the last approved pose (the exact distance where it measured one, else a
+// separating direction's proven bound: systems/guard/README.md, narrow phase). A new
 // command lowers each bound by how far the distance can have dropped between the two
 // endpoints: min(e_A + e_B, D_AB), with e the rigid displacement bound |dc| + r * 2
 // sin(theta / 2) of each body's bounding sphere (2 sin(theta / 2) = |R1 - R0|_F / sqrt 2,
@@ -134,7 +135,7 @@ struct GuardDecision {
 
 // Work counters, for tests and the benchmark.
 struct GuardStats {
-  std::uint64_t narrow_phase = 0;   // GJK / EPA queries
+  std::uint64_t narrow_phase = 0;   // bounded separation queries and GJK / EPA queries
   std::uint64_t pairs_skipped = 0;  // pairs cleared by a bound without a query
   std::uint64_t motion_samples = 0;
 };
