@@ -294,7 +294,15 @@ class UrdfBuilder {
       }
       for (const auto& v : source.visual_array) {
         if (!v) continue;
-        Geometry g = convert_geometry(name, "visual", v->name, v->origin, v->geometry);
+        // The guard needs only collision geometry: a visual that cannot be loaded (a mesh
+        // missing from a robot package, as often happens) is left out with a warning.
+        Geometry g;
+        try {
+          g = convert_geometry(name, "visual", v->name, v->origin, v->geometry);
+        } catch (const RobotModelError& e) {
+          selfsim::log().warn("{} (the link keeps its collision geometry; only this visual is left out)", e.what());
+          continue;
+        }
         if (v->material && (v->material->texture_filename.empty() || v->material->color.r != 0 ||
                             v->material->color.g != 0 || v->material->color.b != 0)) {
           const auto& c = v->material->color;

@@ -53,9 +53,18 @@ TEST(UrdfErrors, MissingMeshNamesLinkAndPath) {
 
 TEST(UrdfErrors, UnreadableMeshGivesAssimpsMessageWithLinkAndPath) {
   const RobotModelError e = error_of(kData / "bad_mesh.urdf");
-  EXPECT_THAT(e.what(), AllOf(HasSubstr("bad_mesh.urdf:4"), HasSubstr("link 'hand'"), HasSubstr("visual mesh"),
+  EXPECT_THAT(e.what(), AllOf(HasSubstr("bad_mesh.urdf:4"), HasSubstr("link 'hand'"), HasSubstr("collision mesh"),
                               HasSubstr((kData / "meshes/broken.stl").string()), HasSubstr("assimp"),
                               HasSubstr("STL")));  // assimp: "Failed to determine STL storage representation"
+}
+
+TEST(UrdfErrors, AMissingVisualMeshIsLeftOutAndTheModelStillLoads) {
+  // The guard needs collision geometry only; robot packages often lack a visual mesh.
+  const RobotModel model = RobotModel::load(kData / "missing_visual_mesh.urdf");
+  const Link& pedestal = model.link("pedestal");
+  ASSERT_EQ(pedestal.collisions.size(), 1u);
+  ASSERT_EQ(pedestal.visuals.size(), 1u);  // the box; the missing mesh is left out
+  EXPECT_TRUE(std::holds_alternative<Box>(pedestal.visuals[0].shape));
 }
 
 TEST(UrdfErrors, UnknownPackageNamesThePackageAndTheKnownOnes) {

@@ -2,9 +2,9 @@
 <robot name="bad_mesh">
   <link name="base"/>
   <link name="hand">
-    <visual>
+    <collision>
       <geometry><mesh filename="meshes/broken.stl"/></geometry>
-    </visual>
+    </collision>
   </link>
   <joint name="j" type="fixed">
     <parent link="base"/><child link="hand"/>
