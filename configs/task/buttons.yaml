@@ -17,6 +17,11 @@
 #       class is required; locks / locked_by (either side is enough) name another listed
 #       colour. A lock locks one object and an object has one lock. Colours and classes
 #       are letters, digits and underscores.
+#     name: what the robot calls it (default: its colour); also the virtual world's and the
+#       guard's name for it
+#     slides: {closed_at: [x, y, z], toward: [dx, dy, 0], open_after: M}  a sliding door:
+#       where its panel's top face is when closed, the way it slides open, and how far it
+#       must have slid to be open (the world view's `open`)
 description: the red button locks the blue one; green is free
 
 objects:

@@ -74,7 +74,9 @@ void BeliefWorldView::update(const BeliefSnapshot& snapshot, const std::optional
 
 std::string BeliefWorldView::name_of(const BeliefState& b) const {
   auto it = by_colour_.find(b.colour_name);
-  return it != by_colour_.end() && it->second == &b ? b.colour_name : b.id;
+  if (it == by_colour_.end() || it->second != &b) return b.id;
+  const ObjectKnowledge* k = options_.task ? options_.task->find(b.colour_name) : nullptr;
+  return k != nullptr && !k->name.empty() ? k->name : b.colour_name;
 }
 
 void BeliefWorldView::relate(const BeliefSnapshot& snapshot) {
@@ -96,6 +98,8 @@ void BeliefWorldView::relate(const BeliefSnapshot& snapshot) {
       }
     }
     o.properties.emplace("locked", Value{locked});
+    if (k->slides && b.position)
+      o.properties.emplace("open", Value{k->slides->slid(*b.position) >= k->slides->open_after});
   }
 }
 

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -45,6 +46,29 @@ std::string related(YamlReader& r, const YAML::Node& node, const std::string& ke
     return "";
   }
   return other;
+}
+
+std::optional<SlidingKnowledge> read_slides(YamlReader& r, const YAML::Node& node, const std::string& colour_what) {
+  const std::string what = "'slides' of " + colour_what;
+  if (!r.check_map(node, what, {"closed_at", "toward", "open_after"})) return std::nullopt;
+  SlidingKnowledge k;
+  bool ok = true;
+  if (r.missing(node, "closed_at", what) || !r.vec3(node["closed_at"], "closed_at", what, k.closed_at)) ok = false;
+  if (YamlReader::field(node, "toward") && r.vec3(node["toward"], "toward", what, k.toward)) {
+    if (std::abs(k.toward.z()) > 1e-9 || k.toward.norm() < 1e-9) {
+      r.problem(node["toward"], "'toward' of " + what + " must be a horizontal direction such as [0, 1, 0]");
+      ok = false;
+    } else {
+      k.toward.normalize();
+    }
+  }
+  if (r.missing(node, "open_after", what)) {
+    ok = false;
+  } else {
+    r.number_at_least(node, "open_after", what, k.open_after, 0.0, true);
+  }
+  if (!ok) return std::nullopt;
+  return k;
 }
 
 }  // namespace
@@ -92,10 +116,13 @@ TaskKnowledge parse_task_knowledge(const std::string& yaml, const std::string& s
     Read read;
     read.knowledge.colour = colour;
     const std::string what = "colour '" + colour + "'";
-    if (r.check_map(kv.second, what, {"class", "locks", "locked_by"})) {
+    read.knowledge.name = colour;
+    if (r.check_map(kv.second, what, {"class", "locks", "locked_by", "name", "slides"})) {
       if (!r.missing(kv.second, "class", what)) {
         r.identifier(kv.second["class"], "class", what, read.knowledge.object_class);
       }
+      if (const YAML::Node n = YamlReader::field(kv.second, "name")) r.identifier(n, "name", what, read.knowledge.name);
+      if (const YAML::Node s = YamlReader::field(kv.second, "slides")) read.knowledge.slides = read_slides(r, s, what);
       read.locks = YamlReader::field(kv.second, "locks");
       read.locked_by = YamlReader::field(kv.second, "locked_by");
     }
@@ -130,6 +157,12 @@ TaskKnowledge parse_task_knowledge(const std::string& yaml, const std::string& s
       const std::string other = related(r, read.locked_by, "locked_by", colour, listed);
       if (!other.empty()) link(other, colour, read.locked_by);
     }
+  }
+  std::map<std::string, std::string> named;  // name -> colour
+  for (const auto& [colour, key] : order) {
+    const std::string& name = listed.at(colour).knowledge.name;
+    auto [it, fresh] = named.emplace(name, colour);
+    if (!fresh) r.problem(key, "colours '" + it->second + "' and '" + colour + "' are both named '" + name + "'");
   }
   r.throw_if_problems();
   for (auto& [colour, read] : listed) task.objects.push_back(std::move(read.knowledge));  // ascending colour

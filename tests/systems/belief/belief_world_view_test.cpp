@@ -220,3 +220,39 @@ TEST(TaskKnowledge, SaysWhatIsWrongAtFileLineColumn) {
   }
   EXPECT_THROW((void)load_task_knowledge("no_such_task.yaml"), InputError);
 }
+
+TEST(BeliefWorldView, ASlidingDoorIsCalledByItsToldNameAndIsOpenOnceItHasSlidFarEnough) {
+  BeliefWorldViewOptions o;
+  o.task = std::make_shared<TaskKnowledge>(parse_task_knowledge(R"(objects:
+  yellow: {class: door, name: door, slides: {closed_at: [0.25, -0.26, 0.08], toward: [0, 2, 0], open_after: 0.06}}
+)",
+                                                                "door.yaml"));
+  BeliefWorldView world(o);
+  world.update(snapshot(0.0, {belief("door_1", "door", "yellow", std::nullopt, {0.25, -0.255, 0.08})}));
+  const sa::WorldObject* door = world.find("door");
+  ASSERT_NE(door, nullptr);
+  EXPECT_EQ(world.find("yellow"), nullptr);
+  EXPECT_EQ(door->object_class, "door");
+  ASSERT_NE(door->property("open"), nullptr);
+  EXPECT_FALSE(door->flag("open"));  // 5 mm from closed
+  EXPECT_FALSE(door->flag("locked"));
+  world.update(snapshot(1.0, {belief("door_1", "door", "yellow", std::nullopt, {0.25, -0.19, 0.08}, 1.0)}));
+  EXPECT_TRUE(world.find("door")->flag("open"));  // 7 cm along +y
+}
+
+TEST(TaskKnowledge, ASlidingDoorsMistakesAreNamed) {
+  try {
+    (void)parse_task_knowledge(R"(objects:
+  yellow: {class: door, name: red, slides: {closed_at: [0.25, -0.26], toward: [0, 0, 1]}}
+  red: {class: lock}
+)",
+                               "door.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_THAT(what, HasSubstr("door.yaml:2:56: 'closed_at'"));
+    EXPECT_THAT(what, HasSubstr("'toward' of 'slides' of colour 'yellow' must be a horizontal direction"));
+    EXPECT_THAT(what, HasSubstr("'slides' of colour 'yellow' has no 'open_after'"));
+    EXPECT_THAT(what, HasSubstr("colours 'yellow' and 'red' are both named 'red'"));
+  }
+}
