@@ -5,6 +5,7 @@ selfsim_add_plugin(virtual_world
     world_file.cpp
     bullet_scene.cpp
     button_logic.cpp
+    door_logic.cpp
     bullet_world.cpp
     ground_truth_view.cpp
     virtual_world_component.cpp

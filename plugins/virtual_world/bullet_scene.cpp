@@ -22,12 +22,14 @@
 namespace selfsim::world {
 namespace {
 
-// Broadphase groups: only press columns pair, and only with intruders.
+// Broadphase groups: only press columns and door panels pair, and only with intruders.
 constexpr int kPassiveGroup = 1 << 8;
 constexpr int kColumnGroup = 1 << 9;
 constexpr int kIntruderGroup = 1 << 10;
+constexpr int kDoorGroup = 1 << 11;
 
-constexpr int kBisectionSteps = 16;  // a button's height / 2^16: under a micrometre
+constexpr int kBisectionSteps = 16;      // a button's height / 2^16: under a micrometre
+constexpr int kDoorBisectionSteps = 24;  // a slide of up to the intruder's size / 2^24: well under a micrometre
 
 btTransform to_bt(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d& R = T.linear();
@@ -55,7 +57,7 @@ std::string number(double value) {
   return text;
 }
 
-enum class Kind { Table, Housing, Cap, Column, RobotBody, HumanPart };
+enum class Kind { Table, Housing, Cap, Column, Door, DoorSweep, RobotBody, HumanPart };
 
 struct Object {
   Kind kind = Kind::Table;
@@ -130,9 +132,11 @@ struct BulletScene::Impl {
   std::unique_ptr<btCollisionWorld> world;
 
   std::vector<ButtonSpec> buttons;
+  std::vector<DoorSpec> doors;
   TableSpec table;
   std::size_t table_object = 0;
   std::vector<std::size_t> housing, cap, column;  // per button
+  std::vector<std::size_t> panel, sweep;          // per door
   std::vector<std::size_t> bodies;                // per robot body
   std::vector<std::size_t> parts;                 // per human part
   std::vector<Intruder> intruders;
@@ -216,6 +220,52 @@ struct BulletScene::Impl {
     }
     return (lo + hi) / 2;
   }
+
+  // How far door d's panel would have to slide forward (along its direction) and back for
+  // intruder object `o` to no longer overlap it; both 0 when it does not overlap it now.
+  void escape(std::size_t d, const Object& o, double& forward, double& back) const {
+    forward = back = 0.0;
+    const Object& door = *objects[panel[d]];
+    const btTransform& now = door.object->getWorldTransform();
+    const btTransform& at = o.object->getWorldTransform();
+    if (!overlaps(door, now, o, at)) return;
+    const Eigen::Vector3d dir = doors[d].direction;
+    // Slid past the intruder's bounding box (along the direction), the panel is clear of it.
+    btVector3 lo, hi;
+    o.shape->getAabb(at, lo, hi);
+    double reach_min = 0.0, reach_max = 0.0;  // the intruder's box along the direction
+    for (int k = 0; k < 3; ++k) {
+      reach_min += dir[k] * (dir[k] >= 0.0 ? lo[k] : hi[k]);
+      reach_max += dir[k] * (dir[k] >= 0.0 ? hi[k] : lo[k]);
+    }
+    const btVector3& c = now.getOrigin();
+    const double centre = dir.x() * c.x() + dir.y() * c.y() + dir.z() * c.z();
+    const double half = doors[d].size.dot(dir.cwiseAbs()) / 2;
+    constexpr double kClear = 1e-6;  // past touching
+    forward = clear_slide(door, now, o, at, dir, reach_max - (centre - half) + kClear);
+    back = clear_slide(door, now, o, at, -dir, (centre + half) - reach_min + kClear);
+  }
+
+  // The least slide t along `way` (in [0, bound]) at which the panel no longer overlaps `o`
+  // (it overlaps at 0, and at `bound` it is past o's bounding box).
+  static double clear_slide(const Object& door, const btTransform& now, const Object& o, const btTransform& at,
+                            const Eigen::Vector3d& way, double bound) {
+    auto slid = [&](double t) {
+      btTransform T = now;
+      T.setOrigin(now.getOrigin() + btVector3(way.x(), way.y(), way.z()) * t);
+      return T;
+    };
+    if (!(bound > 0.0) || overlaps(door, slid(bound), o, at)) return std::max(bound, 0.0);
+    double lo = 0.0, hi = bound;  // overlapping at lo, not at hi
+    for (int i = 0; i < kDoorBisectionSteps; ++i) {
+      const double mid = (lo + hi) / 2;
+      if (overlaps(door, slid(mid), o, at))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    return (lo + hi) / 2;
+  }
 };
 
 BulletScene::BulletScene(const WorldFile& file, const robot::RobotModel* model) : impl_(std::make_unique<Impl>()) {
@@ -225,6 +275,7 @@ BulletScene::BulletScene(const WorldFile& file, const robot::RobotModel* model) 
   I.broadphase = std::make_unique<btDbvtBroadphase>();
   I.world = std::make_unique<btCollisionWorld>(I.dispatcher.get(), I.broadphase.get(), I.configuration.get());
   I.buttons = file.buttons;
+  I.doors = file.doors;
   I.table = file.table;
 
   I.table_object = I.add(Kind::Table, 0, "the table", file.table.where, box_shape(file.table.size),
@@ -240,13 +291,22 @@ BulletScene::BulletScene(const WorldFile& file, const robot::RobotModel* model) 
     I.column.push_back(I.add(Kind::Column, b, label, s.where, cylinder_shape(s.radius, s.height),
                              translation(s.base + Eigen::Vector3d(0, 0, s.height / 2)), kColumnGroup, kIntruderGroup));
   }
+  for (std::size_t d = 0; d < file.doors.size(); ++d) {
+    const DoorSpec& s = file.doors[d];
+    const std::string label = "door '" + s.id + "'";
+    I.panel.push_back(I.add(Kind::Door, d, label, s.where, box_shape(s.size), translation(s.center(s.offset)),
+                            kDoorGroup, kIntruderGroup));
+    I.sweep.push_back(I.add(Kind::DoorSweep, d, label + " over its travel", s.where, box_shape(s.swept_size()),
+                            translation(s.swept_center()), kPassiveGroup, 0));
+  }
   if (model) {
     for (std::size_t l = 0; l < model->links().size(); ++l) {
       const robot::Link& link = model->links()[l];
       for (const auto& geometry : link.collisions) {
         const std::size_t i = I.bodies.size();
-        const std::size_t o = I.add(Kind::RobotBody, i, "link '" + link.name + "' of the robot", {},
-                                    I.link_shape(link, geometry), to_bt(geometry.origin), kIntruderGroup, kColumnGroup);
+        const std::size_t o =
+            I.add(Kind::RobotBody, i, "link '" + link.name + "' of the robot", {}, I.link_shape(link, geometry),
+                  to_bt(geometry.origin), kIntruderGroup, kColumnGroup | kDoorGroup);
         I.objects[o]->link = l;
         I.objects[o]->origin = geometry.origin;
         I.bodies.push_back(o);
@@ -257,7 +317,7 @@ BulletScene::BulletScene(const WorldFile& file, const robot::RobotModel* model) 
   for (std::size_t k = 0; k < file.human.size(); ++k) {
     const HumanPartSpec& p = file.human[k];
     I.parts.push_back(I.add(Kind::HumanPart, k, "human part '" + p.name + "'", p.where, I.part_shape(p.shape),
-                            to_bt(p.pose), kIntruderGroup, kColumnGroup));
+                            to_bt(p.pose), kIntruderGroup, kColumnGroup | kDoorGroup));
     I.intruders.push_back({p.name, false});
   }
 }
@@ -287,6 +347,13 @@ void BulletScene::set_cap_depth(std::size_t button, double depth) {
   Impl& I = *impl_;
   Object& o = *I.objects[I.cap.at(button)];
   o.object->setWorldTransform(I.cap_pose(button, depth));
+  I.world->updateSingleAabb(o.object.get());
+}
+
+void BulletScene::set_door_offset(std::size_t door, double offset) {
+  Impl& I = *impl_;
+  Object& o = *I.objects[I.panel.at(door)];
+  o.object->setWorldTransform(translation(I.doors[door].center(offset)));
   I.world->updateSingleAabb(o.object.get());
 }
 
@@ -325,6 +392,37 @@ std::vector<std::string> BulletScene::world_overlaps(double tolerance) const {
       if (d < -tolerance) out.push_back(ca.located() + " and " + cb.named() + " overlap by " + millimetres(-d));
     }
   }
+  // A door over its whole travel: the box its panel sweeps from closed to open.
+  for (std::size_t d = 0; d < I.doors.size(); ++d) {
+    const DoorSpec& s = I.doors[d];
+    const Object& swept = *I.objects[I.sweep[d]];
+    const double dt = signed_distance(swept, table);
+    if (dt < -tolerance) {
+      out.push_back(swept.located() + " sinks " + millimetres(-dt) + " into " + table.named() +
+                    "; a door stands on the table top (z = " + number(I.table.top()) + ")");
+    } else if (s.base.z() > I.table.top() + tolerance) {
+      out.push_back(swept.located() + " floats " + millimetres(s.base.z() - I.table.top()) + " above " + table.named() +
+                    "; a door stands on the table top (z = " + number(I.table.top()) + ")");
+    } else {
+      const Eigen::Vector3d a = s.swept_center() - s.swept_size() / 2;
+      const Eigen::Vector3d b = s.swept_center() + s.swept_size() / 2;
+      const double overhang = std::max({lo.x() - a.x(), b.x() - hi.x(), lo.y() - a.y(), b.y() - hi.y()});
+      if (overhang > tolerance) {
+        out.push_back(swept.located() + " is off " + table.named() + ": it reaches " + millimetres(overhang) +
+                      " past the table's edge");
+      }
+    }
+    for (std::size_t b = 0; b < I.buttons.size(); ++b) {
+      const Object& col = *I.objects[I.column[b]];
+      const double db = signed_distance(swept, col);
+      if (db < -tolerance) out.push_back(swept.located() + " reaches " + millimetres(-db) + " into " + col.named());
+    }
+    for (std::size_t e = d + 1; e < I.doors.size(); ++e) {
+      const Object& other = *I.objects[I.sweep[e]];
+      const double de = signed_distance(swept, other);
+      if (de < -tolerance) out.push_back(swept.located() + " and " + other.named() + " overlap by " + millimetres(-de));
+    }
+  }
   for (std::size_t k = 0; k < I.parts.size(); ++k) {
     const Object& part = *I.objects[I.parts[k]];
     const double d = signed_distance(part, table);
@@ -334,6 +432,11 @@ std::vector<std::string> BulletScene::world_overlaps(double tolerance) const {
       const double db = signed_distance(part, col);
       if (db < -tolerance) out.push_back(part.located() + " reaches " + millimetres(-db) + " into " + col.named());
     }
+    for (std::size_t s = 0; s < I.doors.size(); ++s) {
+      const Object& swept = *I.objects[I.sweep[s]];
+      const double ds = signed_distance(part, swept);
+      if (ds < -tolerance) out.push_back(part.located() + " reaches " + millimetres(-ds) + " into " + swept.named());
+    }
   }
   return out;
 }
@@ -342,6 +445,7 @@ std::vector<std::string> BulletScene::robot_overlaps(double tolerance) const {
   const Impl& I = *impl_;
   std::vector<const Object*> others = {I.objects[I.table_object].get()};
   for (std::size_t c : I.column) others.push_back(I.objects[c].get());
+  for (std::size_t p : I.panel) others.push_back(I.objects[p].get());
   for (std::size_t p : I.parts) others.push_back(I.objects[p].get());
   std::vector<std::string> out;
   for (std::size_t o : I.bodies) {
@@ -354,9 +458,10 @@ std::vector<std::string> BulletScene::robot_overlaps(double tolerance) const {
   return out;
 }
 
-void BulletScene::measure(std::vector<Reach>& reach) {
+void BulletScene::measure(std::vector<Reach>& reach, std::vector<Push>& push) {
   Impl& I = *impl_;
   reach.assign(I.buttons.size(), Reach{});
+  push.assign(I.doors.size(), Push{});
   I.world->computeOverlappingPairs();
   btBroadphasePairArray& pairs = I.broadphase->getOverlappingPairCache()->getOverlappingPairArray();
   for (int i = 0; i < pairs.size(); ++i) {
@@ -364,15 +469,33 @@ void BulletScene::measure(std::vector<Reach>& reach) {
     const auto* b = static_cast<const btCollisionObject*>(pairs[i].m_pProxy1->m_clientObject);
     const Object* oa = I.objects[static_cast<std::size_t>(a->getUserIndex())].get();
     const Object* ob = I.objects[static_cast<std::size_t>(b->getUserIndex())].get();
-    if (oa->kind != Kind::Column) std::swap(oa, ob);
-    if (oa->kind != Kind::Column || ob->kind == Kind::Column) continue;
-    const std::size_t button = oa->index;
-    const double depth = I.reach(button, *ob);
-    if (depth <= 0.0) continue;
+    if (oa->kind != Kind::Column && oa->kind != Kind::Door) std::swap(oa, ob);
+    if (oa->kind != Kind::Column && oa->kind != Kind::Door) continue;
+    if (ob->kind != Kind::RobotBody && ob->kind != Kind::HumanPart) continue;
     // Intruders are numbered robot bodies first, then human parts; ties go to the lower number
     // so that the result does not depend on the order of the broadphase's pairs.
     const std::ptrdiff_t who =
         static_cast<std::ptrdiff_t>(ob->kind == Kind::RobotBody ? ob->index : I.bodies.size() + ob->index);
+    if (oa->kind == Kind::Door) {
+      double forward = 0.0, back = 0.0;
+      I.escape(oa->index, *ob, forward, back);
+      if (forward <= 0.0 && back <= 0.0) continue;
+      Push& p = push[oa->index];
+      // From the side it reaches in from: the shorter way out (a tie: from the back).
+      if (forward <= back) {
+        if (forward > p.forward || (forward == p.forward && who < p.forward_by)) {
+          p.forward = forward;
+          p.forward_by = who;
+        }
+      } else if (back > p.back || (back == p.back && who < p.back_by)) {
+        p.back = back;
+        p.back_by = who;
+      }
+      continue;
+    }
+    const std::size_t button = oa->index;
+    const double depth = I.reach(button, *ob);
+    if (depth <= 0.0) continue;
     Reach& r = reach[button];
     if (depth > r.depth || (depth == r.depth && who < r.intruder)) r = Reach{depth, who};
   }

@@ -67,7 +67,11 @@ Eigen::VectorXd initial_configuration(const WorldFile& file, const robot::RobotM
 }  // namespace
 
 BulletWorld::BulletWorld(WorldFile file, std::shared_ptr<const robot::RobotModel> model)
-    : file_(std::move(file)), model_(std::move(model)), scene_(file_, model_.get()), logic_(file_.buttons) {
+    : file_(std::move(file)),
+      model_(std::move(model)),
+      scene_(file_, model_.get()),
+      logic_(file_.buttons),
+      doors_(file_.doors) {
   std::vector<std::string> problems = scene_.world_overlaps(kOverlapTolerance);
   if (model_) {
     requested_q_ = initial_configuration(file_, *model_, problems);
@@ -97,9 +101,23 @@ BulletWorld::BulletWorld(WorldFile file, std::shared_ptr<const robot::RobotModel
     bs.radius = s.radius;
     state_.buttons.push_back(bs);
   }
+  for (const DoorSpec& s : file_.doors) {
+    DoorState ds;
+    ds.id = s.id;
+    ds.color = s.color;
+    ds.closed_position = s.base;
+    ds.size = s.size;
+    ds.direction = s.direction;
+    ds.travel = s.travel;
+    ds.open_at = s.open_at;
+    state_.doors.push_back(ds);
+    door_offset_.push_back(s.offset);
+  }
   cap_depth_.assign(file_.buttons.size(), 0.0);
   reach_.reserve(file_.buttons.size());
+  push_.reserve(file_.doors.size());
   button_events_.reserve(4 * file_.buttons.size() + 4);
+  door_events_.reserve(file_.doors.size());
   refresh_state(0.0);
 }
 
@@ -154,7 +172,7 @@ std::vector<std::string> BulletWorld::human_parts() const {
 
 std::vector<guard::WorldObject> BulletWorld::obstacles() const {
   std::vector<guard::WorldObject> out;
-  out.reserve(1 + state_.buttons.size() + state_.human.size());
+  out.reserve(1 + state_.buttons.size() + state_.doors.size() + state_.human.size());
   guard::WorldObject table;
   table.name = "table";
   table.shape = robot::Box{file_.table.size};
@@ -169,6 +187,15 @@ std::vector<guard::WorldObject> BulletWorld::obstacles() const {
     o.shape = robot::Cylinder{s.radius, length};
     o.pose = Eigen::Isometry3d(Eigen::Translation3d(s.base + Eigen::Vector3d(0, 0, length / 2)));
     o.margin = s.margin;
+    out.push_back(std::move(o));
+  }
+  for (std::size_t d = 0; d < file_.doors.size(); ++d) {
+    const DoorState& s = state_.doors[d];
+    guard::WorldObject o;
+    o.name = s.id;
+    o.shape = robot::Box{s.size};
+    o.pose = Eigen::Isometry3d(Eigen::Translation3d(s.position + Eigen::Vector3d(0, 0, s.size.z() / 2)));
+    o.margin = file_.doors[d].margin;
     out.push_back(std::move(o));
   }
   for (std::size_t k = 0; k < file_.human.size(); ++k) {
@@ -250,10 +277,23 @@ nlohmann::json BulletWorld::describe() const {
                        {"locks", spec.locks},
                        {"locked_by", spec.locked_by}});
   }
+  nlohmann::json doors = nlohmann::json::array();
+  for (const DoorState& d : state_.doors) {
+    doors.push_back({{"id", d.id},
+                     {"color", d.color},
+                     {"position", vec(d.position)},
+                     {"size", vec(d.size)},
+                     {"direction", vec(d.direction)},
+                     {"offset", d.offset},
+                     {"travel", d.travel},
+                     {"open_at", d.open_at},
+                     {"open", d.open}});
+  }
   nlohmann::json out = {{"file", std::filesystem::path(file_.path).filename().string()},
                         {"description", file_.description},
                         {"objects", std::move(objects)},
-                        {"buttons", std::move(buttons)}};
+                        {"buttons", std::move(buttons)},
+                        {"doors", std::move(doors)}};
   if (model_) {
     nlohmann::json joints = nlohmann::json::object();
     const std::vector<std::string> names = model_->dof_names();
@@ -278,12 +318,19 @@ void BulletWorld::step(double t, std::vector<WorldEvent>& events) {
   for (std::size_t k = 0; k < human_requested_.size(); ++k) scene_.place_human_part(k, human_requested_[k]);
 
   button_events_.clear();
-  scene_.measure(reach_);
+  door_events_.clear();
+  scene_.measure(reach_, push_);
   logic_.step(reach_, button_events_);
+  doors_.step(push_, door_events_);
   for (std::size_t b = 0; b < cap_depth_.size(); ++b) {
     if (logic_.depth(b) == cap_depth_[b]) continue;
     cap_depth_[b] = logic_.depth(b);
     scene_.set_cap_depth(b, cap_depth_[b]);
+  }
+  for (std::size_t d = 0; d < door_offset_.size(); ++d) {
+    if (doors_.offset(d) == door_offset_[d]) continue;
+    door_offset_[d] = doors_.offset(d);
+    scene_.set_door_offset(d, door_offset_[d]);
   }
   refresh_state(t);
   ++state_.steps;
@@ -316,6 +363,11 @@ void BulletWorld::step(double t, std::vector<WorldEvent>& events) {
         break;
     }
   }
+  for (const auto& e : door_events_) {
+    nlohmann::json payload = {{"door", state_.doors[e.door].id}};
+    who(e.by, payload);
+    events.push_back({e.kind == DoorEvent::Kind::Opened ? "door_opened" : "door_closed", std::move(payload)});
+  }
 }
 
 void BulletWorld::refresh_state(double t) {
@@ -325,6 +377,12 @@ void BulletWorld::refresh_state(double t) {
     s.depth = logic_.depth(b);
     s.on = logic_.on(b);
     s.locked = logic_.locked(b);
+  }
+  for (std::size_t d = 0; d < state_.doors.size(); ++d) {
+    DoorState& s = state_.doors[d];
+    s.offset = doors_.offset(d);
+    s.position = s.closed_position + s.offset * s.direction;
+    s.open = doors_.open(d);
   }
   for (std::size_t k = 0; k < state_.human.size(); ++k) state_.human[k].pose = human_requested_[k];
   if (model_) state_.robot_joints = requested_q_;

@@ -1,9 +1,11 @@
 // BulletWorld: the VirtualWorld of the `world.virtual` plugin. It owns the Bullet scene
-// (BulletScene), the button logic (ButtonLogic), the robot's joints, link poses and
-// bodies (its collision shapes, for the cameras), and the human's parts. step() applies the joints and poses set since
-// the last step, finds how far each button is pushed, toggles and locks buttons, and reports what happened as events.
-// Construction checks the world: objects that overlap, buttons that do not stand on the table, and a robot whose
-// initial pose reaches into anything are refused.
+// (BulletScene), the button logic (ButtonLogic), the door logic (DoorLogic), the robot's
+// joints, link poses and bodies (its collision shapes, for the cameras), and the human's
+// parts. step() applies the joints and poses set since the last step, finds how far each
+// button is pushed and each door's panel is reached into, toggles and locks buttons, slides
+// doors, and reports what happened as events. Construction checks the world: objects that
+// overlap (a door over its whole travel), buttons or doors that do not stand on the table,
+// and a robot whose initial pose reaches into anything are refused.
 #pragma once
 
 #include <memory>
@@ -13,6 +15,7 @@
 
 #include "bullet_scene.hpp"
 #include "button_logic.hpp"
+#include "door_logic.hpp"
 #include "selfsim/robot/robot_model.hpp"
 #include "selfsim/world/virtual_world.hpp"
 #include "world_file.hpp"
@@ -21,7 +24,7 @@ namespace selfsim::world {
 
 // One event of a step, for the component to emit.
 struct WorldEvent {
-  std::string type;  // world_ready, button_toggled, button_blocked, button_lock_changed
+  std::string type;  // world_ready, button_toggled, button_blocked, button_lock_changed, door_opened, door_closed
   nlohmann::json payload;
 };
 
@@ -67,12 +70,16 @@ class BulletWorld final : public VirtualWorld {
   std::shared_ptr<const robot::RobotModel> model_;
   BulletScene scene_;
   ButtonLogic logic_;
+  DoorLogic doors_;
   Eigen::VectorXd requested_q_;  // set_robot_joints, applied at the next step
   std::vector<Eigen::Isometry3d> human_requested_;
   std::vector<Eigen::Isometry3d> link_poses_;
   std::vector<BulletScene::Reach> reach_;
   std::vector<ButtonEvent> button_events_;
+  std::vector<BulletScene::Push> push_;
+  std::vector<DoorEvent> door_events_;
   std::vector<double> cap_depth_;                 // where the scene's caps are
+  std::vector<double> door_offset_;               // where the scene's door panels are
   std::vector<guard::WorldObject> robot_bodies_;  // in link order, then <collision> order
   struct BodyFrame {
     std::size_t link = 0;

@@ -4,9 +4,12 @@
 // class "lock" if it locks another button and "button" otherwise, position = the centre
 // of its cap's top now, properties lit (bool: on), locked (bool), color (string) and,
 // for a button with a lock, lock_of (ObjectRef to the lock), for a lock, locks (ObjectRef
-// to the button it locks) — the names actions/buttons/buttons_library.cpp reads. Which
-// button locks which comes from the world file (the interface's ButtonState does not carry
-// it); the rest from the WorldState. Agents are given by the component each step.
+// to the button it locks) — the names actions/buttons/buttons_library.cpp reads. Each
+// sliding door is one object too: id = its id, class "door", position = the centre of its
+// panel's top face now, properties open (bool), locked (bool, false: nothing locks a door)
+// and color. Which button locks which comes from the world file (the interface's
+// ButtonState does not carry it); the rest from the WorldState. Agents are given by the
+// component each step. Objects are kept in ascending id, buttons and doors together.
 // It keeps a history (WorldHistory, the last history_s seconds): every update() records
 // the world at the tick's time, and at(t) answers with the latest record at or before t.
 #pragma once
@@ -23,13 +26,13 @@ namespace selfsim::world {
 
 class GroundTruthView final : public segmentable_actions::WorldView {
  public:
-  // One object per button of `state` (ascending id, as WorldState keeps them), with the
-  // locks of `file`, whose buttons are the same in the same order (BulletWorld's file()).
-  // Throws WorldError when they are not.
+  // One object per button and per door of `state` (each in ascending id, as WorldState
+  // keeps them), with the locks of `file`, whose buttons and doors are the same in the same
+  // order (BulletWorld's file()). Throws WorldError when they are not.
   GroundTruthView(const WorldFile& file, const WorldState& state, double history_s = 10.0);
 
-  // Copies the buttons' state and the agents, and records them in the history at run time
-  // `t` (s): the tick's time.
+  // Copies the buttons' and doors' state and the agents, and records them in the history at
+  // run time `t` (s): the tick's time.
   void update(const WorldState& state, const std::optional<segmentable_actions::AgentState>& robot,
               const std::optional<segmentable_actions::AgentState>& human, double t);
 
@@ -41,7 +44,13 @@ class GroundTruthView final : public segmentable_actions::WorldView {
   [[nodiscard]] bool keeps_history() const override { return true; }
 
  private:
-  std::vector<segmentable_actions::WorldObject> objects_;
+  std::vector<segmentable_actions::WorldObject> objects_;  // ascending id
+  // Where each object's state is: the button or door of that index in the WorldState.
+  struct Source {
+    bool door = false;
+    std::size_t index = 0;
+  };
+  std::vector<Source> sources_;  // parallel to objects_
   std::optional<segmentable_actions::AgentState> robot_;
   std::optional<segmentable_actions::AgentState> human_;
   segmentable_actions::WorldHistory history_;

@@ -1,6 +1,6 @@
 // world.virtual: the virtual world as a component (stage sense). It reads its world file
-// when made, builds the Bullet scene with the config's robot when configured (refusing
-// overlapping objects), provides itself as the world::VirtualWorld service named after
+// when made, builds the Bullet scene (table, buttons, doors, human) with the config's robot
+// when configured (refusing overlapping objects), provides itself as the world::VirtualWorld service named after
 // the component (and, with world_view, a ground-truth segmentable_actions::WorldView), and
 // each tick steps the world, emits its events and publishes its WorldState.
 #include <memory>
@@ -25,7 +25,7 @@ class VirtualWorldComponent final : public selfsim::Component {
   static std::vector<ParamSpec> params() {
     return {
         ParamSpec::Path("file", "",
-                        "The world file (configs/worlds/*.yaml): table, buttons, human, robot's initial joints")
+                        "The world file (configs/worlds/*.yaml): table, buttons, doors, human, robot's initial joints")
             .required(),
         ParamSpec::String("state", "world.state", "Channel to publish the world::WorldState on, every tick"),
         ParamSpec::Bool("robot", true, "Put the robot of the config's robot: block in the world"),
@@ -159,6 +159,6 @@ class VirtualWorldComponent final : public selfsim::Component {
 SELFSIM_PLUGIN(virtual_world, "0.1.0") {
   registrar.add<VirtualWorldComponent>(
       "world.virtual",
-      "The virtual world: a Bullet scene of a table, buttons (a lockable one and its lock), the robot and the human's "
-      "hand and arm; a fingertip pushed into a button toggles it");
+      "The virtual world: a Bullet scene of a table, buttons (a lockable one and its lock), sliding doors, the robot "
+      "and the human's hand and arm; a fingertip pushed into a button toggles it, a hand pushing a door slides it");
 }

@@ -107,6 +107,66 @@ ButtonSpec read_button(Reader& r, const YAML::Node& node, std::size_t index) {
   return b;
 }
 
+DoorSpec read_door(Reader& r, const YAML::Node& node, std::size_t index) {
+  DoorSpec d;
+  d.where = r.at(node);
+  std::string what = named(node, "id", "door", index);
+  if (!r.check_map(node, what,
+                   {"id", "color", "position", "size", "direction", "travel", "open_at", "margin", "offset"})) {
+    return d;
+  }
+  if (YAML::Node id = Reader::field(node, "id"); !id.IsDefined()) {
+    r.missing(node, "id", what);
+  } else {
+    r.identifier(id, "id", what, d.id);
+  }
+  if (YAML::Node color = Reader::field(node, "color"); !color.IsDefined()) {
+    r.missing(node, "color", what);
+  } else {
+    r.string(color, "color", what, d.color);
+  }
+  r.optional_vec3(node, "position", what, d.base, true);
+  YAML::Node size = Reader::field(node, "size");
+  if (!size.IsDefined()) {
+    r.missing(node, "size", what);
+  } else if (Eigen::Vector3d s; r.vec3(size, "size", what, s)) {
+    if (!(s.minCoeff() > 0.0))
+      r.problem(size, "'size' of " + what + " must be positive in x, y and z, not [" + format_number(s.x()) + ", " +
+                          format_number(s.y()) + ", " + format_number(s.z()) + "]");
+    else
+      d.size = s;
+  }
+  if (YAML::Node direction = Reader::field(node, "direction"); direction.IsDefined()) {
+    if (Eigen::Vector3d v; r.vec3(direction, "direction", what, v)) {
+      const std::string written =
+          "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+      if (v.z() != 0.0 || v.head<2>().norm() == 0.0) {
+        r.problem(direction,
+                  "'direction' of " + what + " must be horizontal and not zero ([dx, dy, 0]), not " + written);
+      } else if (v.x() != 0.0 && v.y() != 0.0) {
+        r.problem(direction, "'direction' of " + what +
+                                 " must be along x or y ([1, 0, 0], [-1, 0, 0], [0, 1, 0] or [0, -1, 0]), not " +
+                                 written + ": for now a door's panel is a box along the world's axes and stays so");
+      } else {
+        d.direction = v.normalized();
+      }
+    }
+  }
+  r.number_at_least(node, "travel", what, d.travel, 0.0, true);
+  r.number_at_least(node, "open_at", what, d.open_at, 0.0, true);
+  r.number_at_least(node, "margin", what, d.margin, 0.0, false);
+  r.number_at_least(node, "offset", what, d.offset, 0.0, false);
+  if (d.open_at > d.travel) {
+    r.problem(node, what + ": 'open_at' (" + format_number(d.open_at) + ") exceeds 'travel' (" +
+                        format_number(d.travel) + "), so it could never open");
+  }
+  if (d.offset > d.travel) {
+    r.problem(node, what + ": 'offset' (" + format_number(d.offset) + ") exceeds 'travel' (" + format_number(d.travel) +
+                        "); a door slides between 0 (closed) and its travel");
+  }
+  return d;
+}
+
 HumanPartSpec read_part(Reader& r, const YAML::Node& node, std::size_t index) {
   HumanPartSpec p;
   p.where = r.at(node);
@@ -232,15 +292,17 @@ void read_robot(Reader& r, const YAML::Node& node, WorldFile& world) {
 // Names must be unique and must not collide with the guard obstacle names the world
 // makes ("table", "human_PART").
 void check_names(Reader& r, const WorldFile& world) {
-  std::map<std::string, const ButtonSpec*> ids;
-  for (const auto& b : world.buttons) {
-    if (b.id.empty()) continue;
-    if (b.id == "table" || b.id.rfind("human_", 0) == 0) {
-      r.problem(b.where, "button id '" + b.id + "' is reserved (the table is 'table', human parts are 'human_PART')");
+  std::map<std::string, SourceLocation> ids;  // buttons' and doors' ids: the guard's obstacles' names
+  auto check_id = [&](const std::string& kind, const std::string& id, const SourceLocation& where) {
+    if (id.empty()) return;
+    if (id == "table" || id.rfind("human_", 0) == 0) {
+      r.problem(where, kind + " id '" + id + "' is reserved (the table is 'table', human parts are 'human_PART')");
     }
-    auto [it, fresh] = ids.emplace(b.id, &b);
-    if (!fresh) r.problem(b.where, "button id '" + b.id + "' is also used at " + it->second->where.str());
-  }
+    auto [it, fresh] = ids.emplace(id, where);
+    if (!fresh) r.problem(where, kind + " id '" + id + "' is also used at " + it->second.str());
+  };
+  for (const auto& b : world.buttons) check_id("button", b.id, b.where);
+  for (const auto& d : world.doors) check_id("door", d.id, d.where);
   std::map<std::string, const HumanPartSpec*> names;
   for (const auto& p : world.human) {
     if (p.name.empty()) continue;
@@ -321,10 +383,10 @@ WorldFile parse_world_file(const std::string& text, const std::string& path) {
   world.robot_where = SourceLocation{path, 0, 0};
   if (!root.IsMap()) {
     throw WorldError(path +
-                     ": a world file is a mapping with table, buttons, human and robot (see "
+                     ": a world file is a mapping with table, buttons, doors, human and robot (see "
                      "configs/worlds/buttons.yaml)");
   }
-  r.check_map(root, "the world file", {"description", "table", "buttons", "human", "robot"});
+  r.check_map(root, "the world file", {"description", "table", "buttons", "doors", "human", "robot"});
   if (YAML::Node d = Reader::field(root, "description"); d.IsDefined()) {
     r.string(d, "description", "the world file", world.description);
   }
@@ -338,6 +400,13 @@ WorldFile parse_world_file(const std::string& text, const std::string& path) {
       r.problem(buttons, "'buttons' must be a list of buttons");
     } else {
       for (std::size_t i = 0; i < buttons.size(); ++i) world.buttons.push_back(read_button(r, buttons[i], i));
+    }
+  }
+  if (YAML::Node doors = Reader::field(root, "doors"); doors.IsDefined()) {
+    if (!doors.IsSequence()) {
+      r.problem(doors, "'doors' must be a list of doors");
+    } else {
+      for (std::size_t i = 0; i < doors.size(); ++i) world.doors.push_back(read_door(r, doors[i], i));
     }
   }
   if (YAML::Node human = Reader::field(root, "human"); human.IsDefined()) {
@@ -357,6 +426,7 @@ WorldFile parse_world_file(const std::string& text, const std::string& path) {
   }
   std::sort(world.buttons.begin(), world.buttons.end(),
             [](const ButtonSpec& a, const ButtonSpec& b) { return a.id < b.id; });
+  std::sort(world.doors.begin(), world.doors.end(), [](const DoorSpec& a, const DoorSpec& b) { return a.id < b.id; });
   return world;
 }
 

@@ -1,7 +1,7 @@
 // WorldFile: a virtual world as its world file (configs/worlds/*.yaml) describes it: the
-// table, the buttons (with their locks), the human's parts and the robot's initial
-// joints. The loader checks the file's structure, types and sizes and the relations
-// between buttons; every problem is a sentence starting with file:line:column (unknown
+// table, the buttons (with their locks), the sliding doors, the human's parts and the
+// robot's initial joints. The loader checks the file's structure, types and sizes and the
+// relations between buttons; every problem is a sentence starting with file:line:column (unknown
 // keys name the nearest known one). Whether objects overlap is checked by the scene
 // (BulletScene), which has the geometry; each object keeps where it was written for that.
 //
@@ -53,6 +53,29 @@ struct ButtonSpec {
   [[nodiscard]] Eigen::Vector3d rest_top() const { return base + Eigen::Vector3d(0, 0, height); }
 };
 
+// A sliding door standing on the table: an upright box panel (world axes) that slides
+// along `direction` (a horizontal world axis, unit) between closed (offset 0) and `travel`.
+struct DoorSpec {
+  std::string id;
+  std::string color;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of the panel's base when closed
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // the panel's box (m)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();
+  double travel = 0.12;   // how far it can slide open
+  double open_at = 0.06;  // slid this far, it is open
+  double margin = 0.01;
+  double offset = 0.0;  // its slide at the start, in [0, travel]
+  SourceLocation where;
+
+  // The centre of the panel's box when it has slid `slide` from closed.
+  [[nodiscard]] Eigen::Vector3d center(double slide) const {
+    return base + slide * direction + Eigen::Vector3d(0, 0, size.z() / 2);
+  }
+  // The box the panel sweeps over its whole travel (world axes): its centre and size.
+  [[nodiscard]] Eigen::Vector3d swept_center() const { return center(travel / 2); }
+  [[nodiscard]] Eigen::Vector3d swept_size() const { return size + travel * direction.cwiseAbs(); }
+};
+
 struct HumanPartSpec {
   std::string name;
   PartShape shape = robot::Sphere{};
@@ -72,6 +95,7 @@ struct WorldFile {
   std::string description;
   TableSpec table;
   std::vector<ButtonSpec> buttons;          // ascending id
+  std::vector<DoorSpec> doors;              // ascending id
   std::vector<HumanPartSpec> human;         // in the file's order
   std::vector<InitialJoint> robot_initial;  // in the file's order
   SourceLocation robot_where;               // the robot: block, or the file if none

@@ -53,18 +53,20 @@ std::vector<vision::ColourRange> colours_from(const nlohmann::json& j, const std
 class VisionComponent final : public selfsim::Component {
  public:
   static std::vector<ParamSpec> params() {
-    return {ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
-                .required(),
-            ParamSpec::String("input", "camera.image", "Channel of CameraFrame values to read"),
-            ParamSpec::String("output", "percepts", "Channel to post PerceptDatum events on (percept.tree's input)"),
-            ParamSpec::String("detections", "vision.detections", "Channel to publish each frame's pixel detections on"),
-            ParamSpec::Json("colours", nullptr,
-                            "Segmentation colours [{name, class, h: [deg, deg], s: [0-1, 0-1], v: [0-1, 0-1]}]; "
-                            "null: red, green, blue buttons and the skin-coloured hand"),
-            ParamSpec::Double("min_area_px", 40.0, "Blobs smaller than this (pixels) are ignored").at_least(1.0),
-            ParamSpec::Double("lit_value", 0.75, "A button whose mean HSV value is above this is lit").range(0.0, 1.0),
-            ParamSpec::Double("button_plane_z", 0.03, "Height of the buttons' caps in the base frame (m)"),
-            ParamSpec::Double("hand_plane_z", 0.135, "Height of the back of the hand in the base frame (m)")};
+    return {
+        ParamSpec::Path("calibration", "", "The camera's calibration (OpenCV YAML, see plugins/vision/README.md)")
+            .required(),
+        ParamSpec::String("input", "camera.image", "Channel of CameraFrame values to read"),
+        ParamSpec::String("output", "percepts", "Channel to post PerceptDatum events on (percept.tree's input)"),
+        ParamSpec::String("detections", "vision.detections", "Channel to publish each frame's pixel detections on"),
+        ParamSpec::Json("colours", nullptr,
+                        "Segmentation colours [{name, class, h: [deg, deg], s: [0-1, 0-1], v: [0-1, 0-1]}]; "
+                        "null: red, green, blue buttons, yellow doors and the skin-coloured hand"),
+        ParamSpec::Double("min_area_px", 40.0, "Blobs smaller than this (pixels) are ignored").at_least(1.0),
+        ParamSpec::Double("lit_value", 0.75, "A button whose mean HSV value is above this is lit").range(0.0, 1.0),
+        ParamSpec::Double("button_plane_z", 0.03, "Height of the buttons' caps in the base frame (m)"),
+        ParamSpec::Double("door_plane_z", 0.05, "Height of the sliding doors' panels' top faces in the base frame (m)"),
+        ParamSpec::Double("hand_plane_z", 0.135, "Height of the back of the hand in the base frame (m)")};
   }
 
   explicit VisionComponent(const ComponentArgs& args)
@@ -109,6 +111,7 @@ class VisionComponent final : public selfsim::Component {
     o.min_area_px = args.params.get_double("min_area_px");
     o.lit_value = args.params.get_double("lit_value");
     o.button_plane_z = args.params.get_double("button_plane_z");
+    o.door_plane_z = args.params.get_double("door_plane_z");
     o.hand_plane_z = args.params.get_double("hand_plane_z");
     return o;
   }

@@ -245,15 +245,15 @@ void OverheadRenderer::render(const world::WorldState& state, const std::vector<
   image.setTo(kBackground);
 
   // Painter's order from above: everything by height, the lowest first; on a tie, in the
-  // order added (table, buttons, human, robot).
-  enum class Kind { Table, Button, Human, Robot };
+  // order added (table, buttons, doors, human, robot).
+  enum class Kind { Table, Button, Door, Human, Robot };
   struct Item {
     double height;
     Kind kind;
     std::size_t index;
   };
   std::vector<Item> items;
-  items.reserve(2 + state.buttons.size() + robot_bodies.size());
+  items.reserve(3 + state.buttons.size() + state.doors.size() + robot_bodies.size());
 
   const auto* table = find_object(obstacles, "table");
   const auto* table_box = table ? std::get_if<robot::Box>(&table->shape) : nullptr;
@@ -265,6 +265,7 @@ void OverheadRenderer::render(const world::WorldState& state, const std::vector<
   for (std::size_t b = 0; b < state.buttons.size(); ++b) {
     items.push_back({state.buttons[b].top.z() - state.buttons[b].depth, Kind::Button, b});
   }
+  for (std::size_t d = 0; d < state.doors.size(); ++d) items.push_back({state.doors[d].top().z(), Kind::Door, d});
   // The human: the forearm as a sleeve (the band its cylinder covers), the hand as the top
   // face of its box.
   std::vector<const guard::WorldObject*> parts;
@@ -293,6 +294,17 @@ void OverheadRenderer::render(const world::WorldState& state, const std::vector<
         const auto& b = state.buttons[item.index];
         fill_polygon(image, disc(b.top - Eigen::Vector3d(0, 0, 0.002), b.radius * 1.35), kHousing);
         fill_polygon(image, disc(b.top - Eigen::Vector3d(0, 0, b.depth), b.radius), button_colour(b.color, b.on));
+        break;
+      }
+      case Kind::Door: {
+        // The panel's top face (a box along the world's axes), brightly painted.
+        const auto& d = state.doors[item.index];
+        const Eigen::Vector3d top = d.top();
+        const double hx = d.size.x() / 2.0, hy = d.size.y() / 2.0;
+        fill_polygon(image,
+                     {top + Eigen::Vector3d(-hx, -hy, 0), top + Eigen::Vector3d(hx, -hy, 0),
+                      top + Eigen::Vector3d(hx, hy, 0), top + Eigen::Vector3d(-hx, hy, 0)},
+                     button_colour(d.color, true));
         break;
       }
       case Kind::Human: {
@@ -349,21 +361,21 @@ std::vector<perception_system::PerceptDatum> ground_truth_percepts(const world::
                                                                    const std::string& camera) {
   BodyProjector projector;
   const std::span<const BodyView> views = projector.project(calibration, robot_bodies);
-  // As render() paints it: a body at or above the cap's height covers the cap where its outline is.
-  auto covered = [&](const world::ButtonState& b) {
-    const Eigen::Vector3d cap_top = b.top - Eigen::Vector3d(0, 0, b.depth);
-    const auto pixel = calibration.project(cap_top);
+  // As render() paints it: a body at or above a cap's (or a door's top face's) height
+  // covers its centre `top` where the body's outline is.
+  auto covered = [&](const Eigen::Vector3d& top) {
+    const auto pixel = calibration.project(top);
     if (!pixel) return false;
     const cv::Point2f at(static_cast<float>(pixel->x * kSubPixel), static_cast<float>(pixel->y * kSubPixel));
     return std::any_of(views.begin(), views.end(), [&](const BodyView& v) {
-      return v.height >= cap_top.z() && v.hull.size() >= 3 && cv::pointPolygonTest(v.hull, at, false) >= 0.0;
+      return v.height >= top.z() && v.hull.size() >= 3 && cv::pointPolygonTest(v.hull, at, false) >= 0.0;
     });
   };
   std::vector<perception_system::PerceptDatum> out;
   for (const auto& b : state.buttons) {
     const Eigen::Vector3d cap(b.top.x(), b.top.y(), options.button_plane_z);
     if (!in_image(calibration, cap)) continue;
-    if (covered(b)) continue;
+    if (covered(b.top - Eigen::Vector3d(0, 0, b.depth))) continue;
     perception_system::PerceptDatum d;
     d.modality = perception_system::Modality::Visual;
     d.sensor = camera;
@@ -372,6 +384,20 @@ std::vector<perception_system::PerceptDatum> ground_truth_percepts(const world::
     d.colour = hsv_of(button_colour(b.color, b.on));
     d.lit = b.on;
     d.object_class = "button";
+    out.push_back(std::move(d));
+  }
+  for (const auto& door : state.doors) {
+    const Eigen::Vector3d top = door.top();
+    if (!in_image(calibration, top)) continue;
+    if (covered(top)) continue;
+    perception_system::PerceptDatum d;
+    d.modality = perception_system::Modality::Visual;
+    d.sensor = camera;
+    d.t = t;
+    d.position = top;
+    d.colour = hsv_of(button_colour(door.color, true));
+    d.lit = false;
+    d.object_class = "door";
     out.push_back(std::move(d));
   }
   if (const auto* hand = find_object(obstacles, "human_hand")) {

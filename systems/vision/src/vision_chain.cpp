@@ -18,6 +18,8 @@ std::vector<ColourRange> default_colours() {
       {"red", "button", 340.0, 15.0, 0.6, 1.0, 0.25, 1.0},
       {"green", "button", 90.0, 150.0, 0.6, 1.0, 0.25, 1.0},
       {"blue", "button", 195.0, 240.0, 0.6, 1.0, 0.25, 1.0},
+      // A sliding door's panel; skin (hue 10-40, saturation 0.2-0.6) stays out of it.
+      {"yellow", "door", 45.0, 70.0, 0.6, 1.0, 0.25, 1.0},
       {"skin", "hand", 10.0, 40.0, 0.2, 0.6, 0.5, 1.0},
   };
 }
@@ -111,6 +113,7 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
   for (const auto& cand : candidates) {
     const auto& colour = options_.colours[cand.colour];
     const bool is_hand = colour.object_class == "hand";
+    const bool is_door = colour.object_class == "door";
     if (is_hand && cand.label != largest[cand.colour]) continue;
     const cv::Rect& box = cand.box;
     const int area = cand.area;
@@ -133,7 +136,7 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
       double h = std::atan2(sy, sx) * 180.0 / std::numbers::pi;
       if (h < 0.0) h += 360.0;
       const ps::Hsv hsv{h, ss / area / 255.0, sv / area / 255.0};
-      const double plane = is_hand ? options_.hand_plane_z : options_.button_plane_z;
+      const double plane = is_hand ? options_.hand_plane_z : is_door ? options_.door_plane_z : options_.button_plane_z;
       const auto position = calibration_.on_plane(centroid, plane);
       if (!position || !position->allFinite()) {
         ++result.dropped_not_finite;
@@ -146,7 +149,8 @@ VisionResult VisionChain::process(const cv::Mat& bgr, double t, const std::strin
       datum.position = *position;
       datum.colour = hsv;
       datum.object_class = colour.object_class;
-      const bool lit = hsv.v > options_.lit_value;
+      // A door is painted, not lit: however bright, it says lit false.
+      const bool lit = !is_door && hsv.v > options_.lit_value;
       if (!is_hand) datum.lit = lit;
       datum.confidence = std::min(1.0, area / (4.0 * options_.min_area_px));
       datum.values["area_px"] = area;

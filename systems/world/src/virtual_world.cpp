@@ -15,4 +15,11 @@ const ButtonState* WorldState::button(std::string_view id) const {
   return nullptr;
 }
 
+const DoorState* WorldState::door(std::string_view id) const {
+  for (const auto& d : doors) {
+    if (d.id == id) return &d;
+  }
+  return nullptr;
+}
+
 }  // namespace selfsim::world

@@ -1,5 +1,6 @@
 // OverheadRenderer: draws the virtual world as a calibrated camera sees it (the table,
-// the buttons' caps lit or unlit in their colours, the human's hand in skin colour and
+// the buttons' caps lit or unlit in their colours, the sliding doors' panels' top faces in
+// their colours (bright, as lit), the human's hand in skin colour and
 // the sleeved forearm, the robot's links in grey-blue), with seeded pixel noise and an
 // optional occluding rectangle. sensor.virtual_camera renders with it; tests and the
 // benchmark make frames with it. It draws what the vision chain needs to see, not a
@@ -66,9 +67,11 @@ class BodyProjector {
 
 // What the vision chain gives for this world when it sees everything: one datum per button
 // whose cap is in the image (its cap's centre at `options.button_plane_z`, its render
-// colour, lit when on) and one for the hand (the centre of the back of the hand). A button
-// whose cap's centre is covered by a robot body above the cap (seen from the camera: inside
-// the body's outline) is not seen, as in the rendered image. The ground-truth mode of
+// colour, lit when on), one per door whose panel's top face is in the image (class door,
+// the face's centre at its height, its render colour, lit false) and one for the hand (the
+// centre of the back of the hand). A button or door whose cap's or top face's centre is
+// covered by a robot body above it (seen from the camera: inside the body's outline) is not
+// seen, as in the rendered image. The ground-truth mode of
 // sensor.virtual_camera posts these instead of rendering.
 [[nodiscard]] std::vector<perception_system::PerceptDatum> ground_truth_percepts(
     const world::WorldState& state, const std::vector<guard::WorldObject>& obstacles,
@@ -84,11 +87,11 @@ class OverheadRenderer {
   OverheadRenderer(Calibration calibration, RenderOptions options, std::uint64_t seed);
 
   // Renders the world into `image` (made the calibration's size, CV_8UC3): the buttons
-  // from `state` (lit when on), the table and the human's hand and forearm from the
-  // world's obstacles (VirtualWorld::obstacles(): "table", "human_hand", "human_forearm"),
-  // the robot from its bodies (VirtualWorld::robot_bodies(), each filled as its outline,
-  // see BodyProjector, in robot_colour() with a darker rim). Painted in order of height: the table by its top, a button
-  // by its cap, a human part or a robot body by its middle.
+  // from `state` (lit when on), the doors' panels' top faces from `state`, the table and the human's hand and forearm
+  // from the world's obstacles (VirtualWorld::obstacles(): "table", "human_hand", "human_forearm"), the robot from its
+  // bodies (VirtualWorld::robot_bodies(), each filled as its outline, see BodyProjector, in robot_colour() with a
+  // darker rim). Painted in order of height: the table by its top, a button by its cap, a door by its top face, a human
+  // part or a robot body by its middle.
   void render(const world::WorldState& state, const std::vector<guard::WorldObject>& obstacles,
               const std::vector<guard::WorldObject>& robot_bodies, cv::Mat& image);
   // The same without a robot.

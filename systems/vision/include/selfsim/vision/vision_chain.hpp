@@ -1,7 +1,8 @@
 // VisionChain: from one BGR image to percept data. HSV segmentation per configured
 // colour, connected components into blobs, each blob's pixel centroid back-projected
 // through the calibration onto the horizontal plane its object class lies on (the
-// buttons' tops, the hand's back), lit from the blob's brightness. The largest skin
+// buttons' tops, the doors' top faces, the hand's back), lit from the blob's brightness
+// (a door is never lit). The largest skin
 // blob is the hand. percept.vision runs it on every new CameraFrame; the benchmark and
 // the CLI's snapshot call it directly.
 #pragma once
@@ -21,7 +22,7 @@ namespace selfsim::vision {
 // saturation and value in [0, 1].
 struct ColourRange {
   std::string name;          // "red"
-  std::string object_class;  // what its blobs are: "button" or "hand"
+  std::string object_class;  // what its blobs are: "button", "door" or "hand"
   double h_min = 0.0, h_max = 360.0;
   double s_min = 0.0, s_max = 1.0;
   double v_min = 0.0, v_max = 1.0;
@@ -32,10 +33,12 @@ struct VisionOptions {
   double min_area_px = 40.0;         // smaller blobs are noise
   double lit_value = 0.75;           // a button whose mean value (HSV V) is above is lit
   double button_plane_z = 0.03;      // the buttons' caps (base frame, m)
+  double door_plane_z = 0.05;        // the sliding doors' panels' top faces (m; worlds/buttons_and_door.yaml's)
   double hand_plane_z = 0.135;       // the back of the hand (m)
 };
 
-// red, green, blue (buttons, lit or unlit as sensor.virtual_camera renders them) and skin (hand).
+// red, green, blue (buttons, lit or unlit as sensor.virtual_camera renders them), yellow
+// (doors: a sliding door's panel, painted bright) and skin (hand).
 [[nodiscard]] std::vector<ColourRange> default_colours();
 
 struct VisionResult {

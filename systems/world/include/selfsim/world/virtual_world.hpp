@@ -1,7 +1,8 @@
 // VirtualWorld: the simulated scene the virtual robot, the virtual human and the virtual
 // cameras share: a table, buttons, the robot's links following its joint state, the
-// human's hand and arm. What a camera or a test can observe of a button is here (its
-// place, size, depth, whether it is on and whether its cap is held); which button locks
+// human's hand and arm, sliding doors. What a camera or a test can observe of a button is
+// here (its place, size, depth, whether it is on and whether its cap is held), and of a
+// door (where its panel is, how far it has slid, whether it is open); which button locks
 // which is the world plugin's business (its world file, events and world view).
 // The `world.virtual` plugin implements it with Bullet and provides it as a declared
 // service named after its component; other components require it by that name
@@ -44,6 +45,27 @@ struct ButtonState {
   bool locked = false;  // held: the cap cannot move
 };
 
+// One sliding door as the world reports it: an upright box panel standing on the table
+// that slides along `direction` (horizontal, unit) when pushed. Whatever reaches into the
+// panel from its back face (the face opposite `direction`) pushes it forward, from its
+// front face pushes it back toward closed; it stays where it is left (friction), between
+// 0 (closed) and `travel`. It is open while it has slid at least `open_at`.
+struct DoorState {
+  std::string id;                                             // "door"
+  std::string color;                                          // "yellow"
+  Eigen::Vector3d closed_position = Eigen::Vector3d::Zero();  // centre of the panel's base when closed
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();         // centre of the panel's base now
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();             // the panel's box, world axes (m)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitY();       // the way it slides open
+  double offset = 0.0;                                        // how far it has slid from closed (m), in [0, travel]
+  double travel = 0.0;                                        // m
+  double open_at = 0.0;                                       // m
+  bool open = false;                                          // offset >= open_at
+
+  // The centre of the panel's top face now.
+  [[nodiscard]] Eigen::Vector3d top() const { return position + Eigen::Vector3d(0, 0, size.z()); }
+};
+
 // One part of the human (the world file names them: hand, forearm, upper_arm...).
 struct HumanPartState {
   std::string name;
@@ -54,10 +76,12 @@ struct WorldState {
   double time = 0.0;  // run time of the last step (s)
   std::uint64_t steps = 0;
   std::vector<ButtonState> buttons;   // ascending id
+  std::vector<DoorState> doors;       // ascending id
   std::vector<HumanPartState> human;  // in the world file's order
   Eigen::VectorXd robot_joints;       // the robot's joint positions (empty: no robot)
 
   [[nodiscard]] const ButtonState* button(std::string_view id) const;
+  [[nodiscard]] const DoorState* door(std::string_view id) const;
 };
 
 class VirtualWorld {
