@@ -32,6 +32,7 @@ struct BodyProportions {
   double forearm = 0.27;
   double hand = 0.18;            // wrist to fingertips (the world's hand box length)
   double hand_thickness = 0.03;  // the world's hand box height
+  double hand_width = 0.09;      // the world's hand box width
   double max_lean_deg = 45.0;    // how far the torso bends toward a target
 };
 

@@ -162,6 +162,75 @@ void Performer::plan_press(double t, const ScenarioStep& step, const Eigen::Vect
   step_end_ = at + pause();
 }
 
+HandPose Performer::slide_pose(const ObjectTarget& door) const {
+  // Fingers toward the robot, the side of the hand against the panel's back face, its
+  // underside just below the panel's top: the hand passes over the buttons' caps.
+  const BodyProportions& p = body_.proportions();
+  const Eigen::Vector3d d = door.slide_direction;
+  const double half_along = 0.5 * std::abs(door.size.dot(d));
+  const Eigen::Vector3d back = door.top - d * half_along;
+  const double gap = 0.008;
+  const double z = door.top.z() - options_.slide_contact + p.hand_thickness / 2;
+  if (std::abs(d.x()) > 0.5) {
+    // A panel that slides along x: the fingertips push its back face.
+    Eigen::Vector3d palm = back - d * (p.hand / 2 + gap);
+    palm.z() = z;
+    return HandPose::facing(palm, d, kUp);
+  }
+  Eigen::Vector3d palm = back - d * (p.hand_width / 2 + gap);
+  // The fingertips 1 cm past the panel's near edge (toward the robot).
+  palm.x() = door.top.x() - door.size.x() / 2 + 0.01 + p.hand / 2;
+  palm.z() = z;
+  return HandPose::facing(palm, kTowardRobot, kUp);
+}
+
+void Performer::plan_slide(double t, const ScenarioStep& step, const ObjectTarget& door) {
+  const HandPose beside = slide_pose(door);
+  HandPose above = beside;
+  above.palm.z() += options_.hover * std::clamp(1.0 + 0.1 * normal_(random_), 0.8, 1.2);
+  // The hand starts the gap (8 mm) from the panel: it pushes it by `distance`.
+  HandPose pushed = beside;
+  pushed.palm += door.slide_direction * (step.distance + 0.008);
+  pushed.palm.y() += options_.aim_spread * normal_(random_);
+
+  const double t0 = t + pause();
+  double at = add_hold(t, t0 - t);
+  at = add_move(at, above, fitts((above.palm - segments_.right_hand.palm).norm()));
+  at = add_move(at, beside, vary(0.35));
+  contact_start_ = at;
+  hold_start_ = at;
+  const double push_time = vary(0.3 + 3.0 * step.distance);
+  const bool slip = step.slip > 0.0 && step.slip < step.distance;
+  if (slip) {
+    // Pushes the panel `slip` far, then rides up over its top edge for the rest of the way.
+    // (It lifts clear of the top within 5 mm more of the way, so the panel stays where the
+    // push left it.)
+    const double f = step.slip / step.distance;
+    HandPose slipped = beside;
+    slipped.palm += door.slide_direction * (step.slip + 0.008);
+    at = add_move(at, slipped, push_time * f);
+    HandPose over = slipped;
+    over.palm += door.slide_direction * 0.005;
+    over.palm.z() = door.top.z() + body_.proportions().hand_thickness / 2 + 0.01;
+    at = add_move(at, over, vary(0.12));
+    pushed.palm.z() = over.palm.z();
+    at = add_move(at, pushed, push_time * (1.0 - f));
+  } else {
+    at = add_move(at, pushed, push_time);
+  }
+  truth_.slipped = slip;
+  at = add_hold(at, step.hold > 0 ? step.hold : vary(0.2));
+  hold_end_ = at;
+  contact_end_ = at;
+  HandPose lifted = pushed;
+  lifted.palm.z() = above.palm.z();
+  at = add_move(at, lifted, vary(0.3));
+  at = add_move(at, rest_, fitts((rest_.palm - lifted.palm).norm()));
+  truth_.motion_start = t0;
+  truth_.motion_end = at;
+  step_end_ = at + pause();
+}
+
 void Performer::plan_wave(double t, const ScenarioStep& step) {
   const Eigen::Vector3d shoulder = body_.upright_shoulder();
   const Eigen::Vector3d centre = shoulder + Eigen::Vector3d(-0.20, 0.12, 0.20);
@@ -209,6 +278,14 @@ void Performer::check_reach() const {
     if (step.kind == StepKind::Press && objects_.count(step.object)) {
       target = press_pose(objects_.at(step.object).top, options_.press_depth);
       what = "press on '" + step.object + "'";
+    } else if (step.kind == StepKind::Slide && objects_.count(step.object)) {
+      if (!objects_.at(step.object).is_door()) {
+        problems.push_back(step.where.str() + ": slide names '" + step.object +
+                           "', which is not a door (a slide pushes a sliding door's panel; press a button)");
+        continue;
+      }
+      target = slide_pose(objects_.at(step.object));
+      what = "slide on '" + step.object + "'";
     } else if (step.kind == StepKind::PressAir) {
       target = press_pose(step.point, 0.0);
       what = "press_air at [" + format_number(step.point.x()) + ", " + format_number(step.point.y()) + ", " +
@@ -278,6 +355,9 @@ void Performer::begin_step(double t) {
       break;
     case StepKind::PressAir:
       plan_press(t, step, step.point, false);
+      break;
+    case StepKind::Slide:
+      plan_slide(t, step, objects_.at(step.object));
       break;
     case StepKind::Wave:
       plan_wave(t, step);

@@ -26,10 +26,17 @@
 
 namespace selfsim::virtual_human {
 
-// What the person knows of an object it can press or point at.
+// What the person knows of an object it can press, slide or point at.
 struct ObjectTarget {
-  Eigen::Vector3d top = Eigen::Vector3d::Zero();  // centre of the button's cap (base frame)
+  Eigen::Vector3d top =
+      Eigen::Vector3d::Zero();  // centre of the button's cap, or the door panel's top face (base frame)
   double radius = 0.02;
+  // A sliding door: the way its panel slides open (unit, horizontal) and the panel's box
+  // (world axes); zero for a button.
+  Eigen::Vector3d slide_direction = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+
+  [[nodiscard]] bool is_door() const { return !slide_direction.isZero(); }
 };
 
 // One robot joint the person imitates: its suit-free body channel follows
@@ -47,6 +54,7 @@ struct PerformerOptions {
   double press_depth = 0.009;                   // how far a press pushes the cap (m)
   double slip_depth = 0.002;                    // how far a slipping hand pushes before it slides off
   double hover = 0.07;                          // above the cap before and after a press
+  double slide_contact = 0.015;                 // slide: the hand's underside this far below the panel's top (m)
   double timing_spread = 0.08;                  // relative standard deviation of durations between repetitions
   double aim_spread = 0.003;                    // standard deviation of where on the cap the fingers land (m)
   double pause_min = 0.35, pause_max = 0.75;    // the still moments before and after a motion (s)
@@ -93,6 +101,8 @@ class Performer {
   };
   void begin_step(double t);
   void plan_press(double t, const ScenarioStep& step, const Eigen::Vector3d& top, bool on_object);
+  void plan_slide(double t, const ScenarioStep& step, const ObjectTarget& door);
+  [[nodiscard]] HandPose slide_pose(const ObjectTarget& door) const;
   void plan_wave(double t, const ScenarioStep& step);
   void plan_point(double t, const ScenarioStep& step);
   double add_move(double t, const HandPose& to, double duration);

@@ -18,6 +18,7 @@ const std::vector<StepSchema>& schemas() {
   static const std::vector<StepSchema> s = {
       {"press", StepKind::Press, {"slip", "hold"}},
       {"press_air", StepKind::PressAir, {"hold"}},
+      {"slide", StepKind::Slide, {"distance", "slip", "hold"}},
       {"wave", StepKind::Wave, {}},
       {"point", StepKind::Point, {"hold"}},
       {"pause", StepKind::Pause, {}},
@@ -76,6 +77,7 @@ void read_step(YamlReader& r, const YAML::Node& node, std::size_t index, std::ve
   const std::string key = schema->key;
   switch (step.kind) {
     case StepKind::Press:
+    case StepKind::Slide:
     case StepKind::Point:
       r.identifier(value, key, what, step.object);
       break;
@@ -105,6 +107,8 @@ void read_step(YamlReader& r, const YAML::Node& node, std::size_t index, std::ve
   }
   r.number_at_least(node, "slip", what, step.slip, 0.0, false);
   r.number_at_least(node, "hold", what, step.hold, 0.0, false);
+  r.number_at_least(node, "distance", what, step.distance, 0.0, true);
+  if (step.distance > 0.5) r.problem(node["distance"], "'distance' of " + what + " must be at most 0.5 m");
   r.number_at_least(node, "seconds", what, step.seconds, 0.0, true);
   r.number_at_least(node, "delay", what, step.delay, 0.0, false);
   r.number_at_least(node, "distraction_rate", what, step.distraction_rate, 0.0, false);
@@ -121,6 +125,8 @@ const char* to_string(StepKind kind) {
       return "press";
     case StepKind::PressAir:
       return "press_air";
+    case StepKind::Slide:
+      return "slide";
     case StepKind::Wave:
       return "wave";
     case StepKind::Point:
@@ -202,7 +208,7 @@ void Scenario::check_names(const std::vector<std::string>& objects, const std::v
     problems.push_back(sentence);
   };
   for (const auto& step : steps) {
-    if ((step.kind == StepKind::Press || step.kind == StepKind::Point) &&
+    if ((step.kind == StepKind::Press || step.kind == StepKind::Slide || step.kind == StepKind::Point) &&
         std::find(objects.begin(), objects.end(), step.object) == objects.end()) {
       unknown(step, "the object", step.object, objects, "the world does not have");
     }

@@ -13,15 +13,17 @@
 
 namespace selfsim::virtual_human {
 
-enum class StepKind { Press, PressAir, Wave, Point, Pause, Face, Imitate };
+enum class StepKind { Press, PressAir, Slide, Wave, Point, Pause, Face, Imitate };
 [[nodiscard]] const char* to_string(StepKind kind);
 
 struct ScenarioStep {
   StepKind kind = StepKind::Pause;
-  std::string object;                               // press, point: the button's id
+  std::string object;                               // press, point: the button's id; slide: the door's
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // press_air: where the fingers push (base frame, m)
-  double slip = 0.0;               // press: the hand slides off the cap by this much (m) instead of pushing it down
-  double hold = 0.0;               // press, point: how long the hand stays (s); 0 picks a natural time
+  double slip = 0.0;               // press: the hand slides off the cap by this much (m) instead of pushing it down;
+                                   // slide: the hand rides up over the panel after pushing it this far (m)
+  double hold = 0.0;               // press, point, slide: how long the hand stays (s); 0 picks a natural time
+  double distance = 0.10;          // slide: how far the hand pushes the door's panel (m)
   int cycles = 3;                  // wave
   double seconds = 1.0;            // pause, face, imitate
   std::string expression;          // face

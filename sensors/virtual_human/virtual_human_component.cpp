@@ -370,6 +370,9 @@ class VirtualHuman final : public selfsim::Component {
     if (world_required_.declared()) {
       world_ = world_required_.get();
       for (const auto& b : world_->state().buttons) objects[b.id] = vh::ObjectTarget{b.top, b.radius};
+      for (const auto& d : world_->state().doors) {
+        objects[d.id] = vh::ObjectTarget{d.top(), 0.5 * std::min(d.size.x(), d.size.y()), d.direction, d.size};
+      }
       for (const auto& part : world_->human_parts()) {
         if (part == "hand" || part == "forearm" || part == "upper_arm") parts_.push_back(part);
       }
@@ -439,6 +442,7 @@ class VirtualHuman final : public selfsim::Component {
   void check_names(const selfsim::world::VirtualWorld& world) const {
     std::vector<std::string> objects;
     for (const auto& b : world.state().buttons) objects.push_back(b.id);
+    for (const auto& d : world.state().doors) objects.push_back(d.id);
     scenario_.check_names(objects, vh::FaceModel::expressions());
   }
 

@@ -24,7 +24,10 @@
 #
 # The push examples were fitted by inverse kinematics: the right index fingertip above
 # (z = 0.07) and on (z = 0.021, 9 mm into a button whose cap top is at z = 0.03) a 5 x 5
-# grid of table points, the finger within about 10 degrees of vertical.
+# grid of table points, the finger within about 10 degrees of vertical. The open examples
+# were fitted the same way (the fingertip's position by damped least squares on the torso
+# pitch and the right arm's seven joints, from the push blend nearest the target), on a
+# 3 x 4 grid of door positions; the finger stays within 11 degrees of vertical.
 
 rest: rest
 
@@ -226,6 +229,77 @@ blended:
       - {at: [0.360, -0.105], joints: {torso_pitch: 0.3827, right_shoulder_pitch: 1.0366, right_shoulder_roll: 0.1248, right_shoulder_yaw: 0.7099, right_elbow: 0.6376, right_wrist_roll: 0.8857, right_wrist_pitch: 1.0594}}
       - {at: [0.360, -0.040], joints: {torso_pitch: 0.4303, right_shoulder_pitch: 1.1140, right_shoulder_roll: -0.0734, right_shoulder_yaw: 0.8042, right_elbow: 0.5825, right_wrist_roll: 0.9470, right_wrist_pitch: 1.0607}}
 
+  # The open movement's poses take the door panel's top-face centre (x, y): the fingertip
+  # 3.15 cm behind it (toward -y: the 4 cm panel's back face, the finger's 7.5 mm radius and
+  # 4 mm to spare), 7 cm above the table.
+  open_hover:
+    parameters: {x: [0.22, 0.32], y: [-0.265, -0.105]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.265], joints: {torso_pitch: 0.0333, right_shoulder_pitch: 0.4313, right_shoulder_roll: 0.7676, right_shoulder_yaw: 0.4266, right_elbow: 0.8931, right_wrist_roll: 0.5659, right_wrist_pitch: 1.1610}}
+      - {at: [0.220, -0.210], joints: {torso_pitch: -0.0585, right_shoulder_pitch: 0.4811, right_shoulder_roll: 0.6143, right_shoulder_yaw: 0.5660, right_elbow: 0.8969, right_wrist_roll: 0.6518, right_wrist_pitch: 1.1989}}
+      - {at: [0.220, -0.160], joints: {torso_pitch: -0.1250, right_shoulder_pitch: 0.5262, right_shoulder_roll: 0.4623, right_shoulder_yaw: 0.6874, right_elbow: 0.8523, right_wrist_roll: 0.7010, right_wrist_pitch: 1.1999}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: -0.1551, right_shoulder_pitch: 0.5782, right_shoulder_roll: 0.2847, right_shoulder_yaw: 0.7897, right_elbow: 0.7819, right_wrist_roll: 0.7469, right_wrist_pitch: 1.1999}}
+      - {at: [0.270, -0.265], joints: {torso_pitch: 0.1654, right_shoulder_pitch: 0.6191, right_shoulder_roll: 0.7393, right_shoulder_yaw: 0.4178, right_elbow: 0.8466, right_wrist_roll: 0.5964, right_wrist_pitch: 1.1640}}
+      - {at: [0.270, -0.210], joints: {torso_pitch: 0.0819, right_shoulder_pitch: 0.6588, right_shoulder_roll: 0.5769, right_shoulder_yaw: 0.5407, right_elbow: 0.8311, right_wrist_roll: 0.6841, right_wrist_pitch: 1.1903}}
+      - {at: [0.270, -0.160], joints: {torso_pitch: 0.0330, right_shoulder_pitch: 0.6963, right_shoulder_roll: 0.4253, right_shoulder_yaw: 0.6421, right_elbow: 0.7927, right_wrist_roll: 0.7421, right_wrist_pitch: 1.1987}}
+      - {at: [0.270, -0.105], joints: {torso_pitch: 0.0151, right_shoulder_pitch: 0.7410, right_shoulder_roll: 0.2560, right_shoulder_yaw: 0.7365, right_elbow: 0.7413, right_wrist_roll: 0.7926, right_wrist_pitch: 1.1993}}
+      - {at: [0.320, -0.265], joints: {torso_pitch: 0.2950, right_shoulder_pitch: 0.8132, right_shoulder_roll: 0.7201, right_shoulder_yaw: 0.4124, right_elbow: 0.8148, right_wrist_roll: 0.6247, right_wrist_pitch: 1.1814}}
+      - {at: [0.320, -0.210], joints: {torso_pitch: 0.2180, right_shoulder_pitch: 0.8413, right_shoulder_roll: 0.5546, right_shoulder_yaw: 0.5269, right_elbow: 0.7900, right_wrist_roll: 0.7058, right_wrist_pitch: 1.1922}}
+      - {at: [0.320, -0.160], joints: {torso_pitch: 0.1766, right_shoulder_pitch: 0.8709, right_shoulder_roll: 0.4049, right_shoulder_yaw: 0.6197, right_elbow: 0.7549, right_wrist_roll: 0.7618, right_wrist_pitch: 1.1956}}
+      - {at: [0.320, -0.105], joints: {torso_pitch: 0.1626, right_shoulder_pitch: 0.9107, right_shoulder_roll: 0.2395, right_shoulder_yaw: 0.7090, right_elbow: 0.7093, right_wrist_roll: 0.8103, right_wrist_pitch: 1.1930}}
+  # ... down beside the panel's back face, at z = 0.021 (the panel is 5 cm high).
+  open_touch:
+    parameters: {x: [0.22, 0.32], y: [-0.265, -0.105]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.265], joints: {torso_pitch: 0.1603, right_shoulder_pitch: 0.3821, right_shoulder_roll: 0.7005, right_shoulder_yaw: 0.3692, right_elbow: 0.7927, right_wrist_roll: 0.5538, right_wrist_pitch: 0.9603}}
+      - {at: [0.220, -0.210], joints: {torso_pitch: 0.0689, right_shoulder_pitch: 0.4234, right_shoulder_roll: 0.5583, right_shoulder_yaw: 0.5031, right_elbow: 0.8034, right_wrist_roll: 0.6712, right_wrist_pitch: 0.9987}}
+      - {at: [0.220, -0.160], joints: {torso_pitch: 0.0124, right_shoulder_pitch: 0.4679, right_shoulder_roll: 0.4155, right_shoulder_yaw: 0.6154, right_elbow: 0.7735, right_wrist_roll: 0.7534, right_wrist_pitch: 1.0211}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: -0.0142, right_shoulder_pitch: 0.5213, right_shoulder_roll: 0.2474, right_shoulder_yaw: 0.7229, right_elbow: 0.7124, right_wrist_roll: 0.8231, right_wrist_pitch: 1.0274}}
+      - {at: [0.270, -0.265], joints: {torso_pitch: 0.2839, right_shoulder_pitch: 0.5684, right_shoulder_roll: 0.6910, right_shoulder_yaw: 0.3673, right_elbow: 0.7770, right_wrist_roll: 0.5804, right_wrist_pitch: 0.9871}}
+      - {at: [0.270, -0.210], joints: {torso_pitch: 0.1997, right_shoulder_pitch: 0.6036, right_shoulder_roll: 0.5389, right_shoulder_yaw: 0.4906, right_elbow: 0.7672, right_wrist_roll: 0.6899, right_wrist_pitch: 1.0073}}
+      - {at: [0.270, -0.160], joints: {torso_pitch: 0.1513, right_shoulder_pitch: 0.6410, right_shoulder_roll: 0.3949, right_shoulder_yaw: 0.5936, right_elbow: 0.7336, right_wrist_roll: 0.7685, right_wrist_pitch: 1.0176}}
+      - {at: [0.270, -0.105], joints: {torso_pitch: 0.1320, right_shoulder_pitch: 0.6884, right_shoulder_roll: 0.2312, right_shoulder_yaw: 0.6946, right_elbow: 0.6807, right_wrist_roll: 0.8370, right_wrist_pitch: 1.0191}}
+      - {at: [0.320, -0.265], joints: {torso_pitch: 0.4048, right_shoulder_pitch: 0.7610, right_shoulder_roll: 0.6865, right_shoulder_yaw: 0.3675, right_elbow: 0.7709, right_wrist_roll: 0.6080, right_wrist_pitch: 1.0271}}
+      - {at: [0.320, -0.210], joints: {torso_pitch: 0.3274, right_shoulder_pitch: 0.7879, right_shoulder_roll: 0.5286, right_shoulder_yaw: 0.4824, right_elbow: 0.7505, right_wrist_roll: 0.7088, right_wrist_pitch: 1.0340}}
+      - {at: [0.320, -0.160], joints: {torso_pitch: 0.2850, right_shoulder_pitch: 0.8190, right_shoulder_roll: 0.3841, right_shoulder_yaw: 0.5784, right_elbow: 0.7163, right_wrist_roll: 0.7821, right_wrist_pitch: 1.0367}}
+      - {at: [0.320, -0.105], joints: {torso_pitch: 0.2701, right_shoulder_pitch: 0.8619, right_shoulder_roll: 0.2230, right_shoulder_yaw: 0.6743, right_elbow: 0.6696, right_wrist_roll: 0.8476, right_wrist_pitch: 1.0359}}
+  # ... 10 cm further toward +y: the panel slid 9.6 cm.
+  open_slid:
+    parameters: {x: [0.22, 0.32], y: [-0.265, -0.105]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.265], joints: {torso_pitch: 0.0168, right_shoulder_pitch: 0.4632, right_shoulder_roll: 0.4303, right_shoulder_yaw: 0.6047, right_elbow: 0.7781, right_wrist_roll: 0.7463, right_wrist_pitch: 1.0196}}
+      - {at: [0.220, -0.210], joints: {torso_pitch: -0.0135, right_shoulder_pitch: 0.5163, right_shoulder_roll: 0.2630, right_shoulder_yaw: 0.7138, right_elbow: 0.7185, right_wrist_roll: 0.8172, right_wrist_pitch: 1.0277}}
+      - {at: [0.220, -0.160], joints: {torso_pitch: -0.0043, right_shoulder_pitch: 0.5683, right_shoulder_roll: 0.1041, right_shoulder_yaw: 0.7988, right_elbow: 0.6533, right_wrist_roll: 0.8746, right_wrist_pitch: 1.0193}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: 0.0496, right_shoulder_pitch: 0.6296, right_shoulder_roll: -0.0729, right_shoulder_yaw: 0.8757, right_elbow: 0.5823, right_wrist_roll: 0.9327, right_wrist_pitch: 0.9941}}
+      - {at: [0.270, -0.265], joints: {torso_pitch: 0.1548, right_shoulder_pitch: 0.6370, right_shoulder_roll: 0.4095, right_shoulder_yaw: 0.5838, right_elbow: 0.7378, right_wrist_roll: 0.7615, right_wrist_pitch: 1.0170}}
+      - {at: [0.270, -0.210], joints: {torso_pitch: 0.1322, right_shoulder_pitch: 0.6838, right_shoulder_roll: 0.2463, right_shoulder_yaw: 0.6859, right_elbow: 0.6858, right_wrist_roll: 0.8312, right_wrist_pitch: 1.0194}}
+      - {at: [0.270, -0.160], joints: {torso_pitch: 0.1446, right_shoulder_pitch: 0.7334, right_shoulder_roll: 0.0935, right_shoulder_yaw: 0.7691, right_elbow: 0.6337, right_wrist_roll: 0.8880, right_wrist_pitch: 1.0148}}
+      - {at: [0.270, -0.105], joints: {torso_pitch: 0.1955, right_shoulder_pitch: 0.7950, right_shoulder_roll: -0.0765, right_shoulder_yaw: 0.8473, right_elbow: 0.5791, right_wrist_roll: 0.9433, right_wrist_pitch: 1.0020}}
+      - {at: [0.320, -0.265], joints: {torso_pitch: 0.2880, right_shoulder_pitch: 0.8156, right_shoulder_roll: 0.3986, right_shoulder_yaw: 0.5692, right_elbow: 0.7202, right_wrist_roll: 0.7755, right_wrist_pitch: 1.0365}}
+      - {at: [0.320, -0.210], joints: {torso_pitch: 0.2701, right_shoulder_pitch: 0.8576, right_shoulder_roll: 0.2378, right_shoulder_yaw: 0.6659, right_elbow: 0.6740, right_wrist_roll: 0.8420, right_wrist_pitch: 1.0361}}
+      - {at: [0.320, -0.160], joints: {torso_pitch: 0.2833, right_shoulder_pitch: 0.9058, right_shoulder_roll: 0.0882, right_shoulder_yaw: 0.7464, right_elbow: 0.6292, right_wrist_roll: 0.8959, right_wrist_pitch: 1.0345}}
+      - {at: [0.320, -0.105], joints: {torso_pitch: 0.3308, right_shoulder_pitch: 0.9685, right_shoulder_roll: -0.0784, right_shoulder_yaw: 0.8227, right_elbow: 0.5834, right_wrist_roll: 0.9469, right_wrist_pitch: 1.0291}}
+  # ... and lifted to 7 cm again.
+  open_lift:
+    parameters: {x: [0.22, 0.32], y: [-0.265, -0.105]}
+    base: push_hand
+    examples:
+      - {at: [0.220, -0.265], joints: {torso_pitch: -0.1198, right_shoulder_pitch: 0.5213, right_shoulder_roll: 0.4781, right_shoulder_yaw: 0.6762, right_elbow: 0.8584, right_wrist_roll: 0.6969, right_wrist_pitch: 1.1999}}
+      - {at: [0.220, -0.210], joints: {torso_pitch: -0.1545, right_shoulder_pitch: 0.5735, right_shoulder_roll: 0.3011, right_shoulder_yaw: 0.7820, right_elbow: 0.7882, right_wrist_roll: 0.7424, right_wrist_pitch: 1.1999}}
+      - {at: [0.220, -0.160], joints: {torso_pitch: -0.1413, right_shoulder_pitch: 0.6221, right_shoulder_roll: 0.1354, right_shoulder_yaw: 0.8506, right_elbow: 0.7281, right_wrist_roll: 0.7924, right_wrist_pitch: 1.1999}}
+      - {at: [0.220, -0.105], joints: {torso_pitch: -0.0786, right_shoulder_pitch: 0.6813, right_shoulder_roll: -0.0474, right_shoulder_yaw: 0.9088, right_elbow: 0.6714, right_wrist_roll: 0.8505, right_wrist_pitch: 1.1938}}
+      - {at: [0.270, -0.265], joints: {torso_pitch: 0.0366, right_shoulder_pitch: 0.6924, right_shoulder_roll: 0.4406, right_shoulder_yaw: 0.6326, right_elbow: 0.7973, right_wrist_roll: 0.7371, right_wrist_pitch: 1.1983}}
+      - {at: [0.270, -0.210], joints: {torso_pitch: 0.0151, right_shoulder_pitch: 0.7367, right_shoulder_roll: 0.2715, right_shoulder_yaw: 0.7286, right_elbow: 0.7459, right_wrist_roll: 0.7881, right_wrist_pitch: 1.1994}}
+      - {at: [0.270, -0.160], joints: {torso_pitch: 0.0281, right_shoulder_pitch: 0.7830, right_shoulder_roll: 0.1142, right_shoulder_yaw: 0.8030, right_elbow: 0.6959, right_wrist_roll: 0.8316, right_wrist_pitch: 1.1935}}
+      - {at: [0.270, -0.105], joints: {torso_pitch: 0.0762, right_shoulder_pitch: 0.8410, right_shoulder_roll: -0.0610, right_shoulder_yaw: 0.8714, right_elbow: 0.6384, right_wrist_roll: 0.8736, right_wrist_pitch: 1.1727}}
+      - {at: [0.320, -0.265], joints: {torso_pitch: 0.1795, right_shoulder_pitch: 0.8677, right_shoulder_roll: 0.4199, right_shoulder_yaw: 0.6109, right_elbow: 0.7588, right_wrist_roll: 0.7570, right_wrist_pitch: 1.1954}}
+      - {at: [0.320, -0.210], joints: {torso_pitch: 0.1625, right_shoulder_pitch: 0.9067, right_shoulder_roll: 0.2547, right_shoulder_yaw: 0.7013, right_elbow: 0.7136, right_wrist_roll: 0.8061, right_wrist_pitch: 1.1935}}
+      - {at: [0.320, -0.160], joints: {torso_pitch: 0.1757, right_shoulder_pitch: 0.9517, right_shoulder_roll: 0.1013, right_shoulder_yaw: 0.7742, right_elbow: 0.6689, right_wrist_roll: 0.8466, right_wrist_pitch: 1.1877}}
+      - {at: [0.320, -0.105], joints: {torso_pitch: 0.2222, right_shoulder_pitch: 1.0113, right_shoulder_roll: -0.0691, right_shoulder_yaw: 0.8407, right_elbow: 0.6221, right_wrist_roll: 0.8858, right_wrist_pitch: 1.1754}}
+
 babbling:
   right_arm: [babble_right_arm_1, babble_right_arm_2, babble_right_arm_3, babble_right_arm_4, babble_right_arm_5,
               babble_right_arm_6, babble_right_arm_7, babble_right_arm_8, babble_right_arm_9, babble_right_arm_10,
@@ -259,6 +333,17 @@ movements:
       - {pose: push_hover, duration: 1.2}
       - {pose: push_press, duration: 0.6, hold: 0.3}
       - {pose: push_hover, duration: 0.5}
+      - {pose: rest, duration: 1.2}
+  open:
+    zone: right_arm
+    doc: Slide open a door panel (4 cm wide, 5 cm high) whose top-face centre is at table point (x, y) by pushing its back face 10 cm toward +y with the right index fingertip, then lift off.
+    contacts: [right_index_finger_distal, right_index_finger]
+    path:
+      - {pose: push_hand, duration: 0.4}
+      - {pose: open_hover, duration: 1.2}
+      - {pose: open_touch, duration: 0.6}
+      - {pose: open_slid, duration: 1.0}
+      - {pose: open_lift, duration: 0.5}
       - {pose: rest, duration: 1.2}
   point:
     zone: right_arm

@@ -125,3 +125,37 @@ TEST(MotorVirtualWorld, AGuardRefusalFailsThePushAndTellsTheActionWhy) {
   EXPECT_EQ(activations[0].payload["state"], "failed") << activations[0].payload.dump();
   EXPECT_THAT(activations[0].payload["message"].get<std::string>(), ::testing::HasSubstr("guard rejected"));
 }
+
+TEST(MotorVirtualWorld, AnActionLibraryLoadedWhileTheRunGoesOnOpensTheDoorThroughTheGuard) {
+  // actions.door is not there at the start: the timeline loads its plugin at 1 s, the
+  // awaiting component joins, activates door_open(@door), and Leo slides the door of
+  // worlds/buttons_and_door.yaml open with its open movement, fingertip against the panel.
+  const auto dir = test_support::scratch_dir("motor_door");
+  const std::string leo = kSource + "/configs/robots/leo/";
+  const auto file = dir / "config.yaml";
+  std::ofstream(file) << "plugins: {load: [virtual_world, motor, collision_guard, virtual_robot]}\n"
+                      << "robot: {model: " << leo << "leo.urdf}\n"
+                      << "scheduler: {rate_hz: 100, clock: sim, duration_s: 14}\n"
+                      << "components:\n"
+                      << "  - {name: world, type: world.virtual, params: {file: " << kSource
+                      << "/configs/worlds/buttons_and_door.yaml, world_view: true}}\n"
+                      << "  - {name: door, type: actions.door, await_plugin: true,\n"
+                      << "     params: {goal: door_open, goal_parameters: {target: \"@door\"}}}\n"
+                      << "  - {name: motor, type: motor.pose_graph, params: {graph: " << leo << "posegraph.yaml}}\n"
+                      << "  - {name: guard, type: guard.collision, params: {world: world}}\n"
+                      << "  - {name: robot, type: actuator.virtual_robot, params: {world: world}}\n"
+                      << "timeline:\n"
+                      << "  - {at_s: 1.0, load: [actions_door]}\n";
+  const auto events = run_config(file.string());
+  const auto joined = of_type(events, "component_joined");
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_DOUBLE_EQ(joined[0].t, 1.0);
+  const auto opened = of_type(events, "door_opened");
+  ASSERT_EQ(opened.size(), 1u) << "Leo did not slide the door open";
+  EXPECT_EQ(opened[0].payload["agent"], "robot");
+  EXPECT_THAT(opened[0].payload["by"].get<std::string>(), ::testing::StartsWith("right_index_finger"));
+  EXPECT_TRUE(of_type(events, "guard_rejected").empty());
+  const auto finished = of_type(events, "activation_finished");
+  ASSERT_FALSE(finished.empty());
+  EXPECT_EQ(finished.back().payload["state"], "succeeded") << finished.back().payload.dump();
+}

@@ -584,3 +584,64 @@ TEST(Performer, BadOptionsAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// The sliding door of worlds/buttons_and_door.yaml: a 5 x 4 x 5 cm panel, top-face centre
+// at (0.25, -0.26, 0.05), sliding open toward +y; its back face is at y = -0.28.
+std::map<std::string, ObjectTarget> buttons_and_door() {
+  auto objects = buttons();
+  objects["door"] = ObjectTarget{{0.25, -0.26, 0.05}, 0.02, {0, 1, 0}, {0.05, 0.04, 0.05}};
+  return objects;
+}
+
+Performer slide_performer(const std::string& text) {
+  return Performer(Body{BodyProportions{}}, scenario(text), PerformerOptions{}, buttons_and_door(), {}, 3);
+}
+
+// The hand's side toward the door (its +y edge) and its underside, per sample.
+double leading_side(const Sample& s) { return s.truth.hand.y() + BodyProportions{}.hand_width / 2; }
+double underside(const Sample& s) { return s.truth.hand.z() - BodyProportions{}.hand_thickness / 2; }
+
+}  // namespace
+
+TEST(Performer, ASlidePushesTheDoorsBackFaceTheWayItOpensAboveTheButtons) {
+  Performer performer = slide_performer("steps: [{slide: door, distance: 0.10}]\n");
+  const Recording run = play(performer, 10.0);
+  const auto contact = in_contact(run);
+  ASSERT_GT(contact.size(), 20u);
+  // It comes down beside the back face, with the 8 mm gap, and pushes it 10 cm.
+  EXPECT_NEAR(leading_side(*contact.front()), -0.28 - 0.008, 0.002);
+  EXPECT_NEAR(leading_side(*contact.back()), -0.28 + 0.10, 0.01);
+  for (const Sample* s : contact) {
+    // Low on the panel (its top is at 5 cm), but above the buttons' caps (3 cm) it passes over.
+    EXPECT_NEAR(underside(*s), 0.035, 1e-6);
+    EXPECT_GT(s->truth.hand.x() - BodyProportions{}.hand / 2, 0.225 - 1e-9);  // the fingertips past the near edge
+    EXPECT_LT(s->truth.hand.x() - BodyProportions{}.hand / 2, 0.25);
+  }
+  EXPECT_EQ(run.samples.back().truth.motion, "rest");
+}
+
+TEST(Performer, ASlippingSlideRidesOverThePanelAfterPushingItALittle) {
+  Performer performer = slide_performer("steps: [{slide: door, distance: 0.10, slip: 0.03}]\n");
+  const Recording run = play(performer, 10.0);
+  // How far the hand's side went into the panel's way while it was below the panel's top.
+  double pushed_to = -1.0;
+  bool slipped = false;
+  for (const auto& s : run.samples) {
+    if (s.truth.step != 0) continue;
+    slipped |= s.truth.slipped;
+    if (underside(s) < 0.05) pushed_to = std::max(pushed_to, leading_side(s));
+  }
+  EXPECT_TRUE(slipped);
+  EXPECT_NEAR(pushed_to, -0.28 + 0.03, 0.006);  // 3 cm, and at most a few mm more as it lifts
+}
+
+TEST(Performer, ASlideOnAButtonIsRefusedAtItsStep) {
+  try {
+    (void)slide_performer("steps:\n  - pause: 1\n  - slide: blue\n");
+    FAIL() << "a slide on a button was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:3:5: slide names 'blue', which is not a door"));
+  }
+}

@@ -142,7 +142,7 @@ TEST(Scenario, UnknownMotionSuggestsTheNearest) {
   const std::string e = refusal("steps:\n  - press: red\n  - prss: blue\n");
   EXPECT_THAT(e, HasSubstr("test.yaml:3:5: step 2 names no motion"));
   EXPECT_THAT(e, HasSubstr("did you mean 'press'?"));
-  EXPECT_THAT(e, HasSubstr("the motions are press, press_air, wave, point, pause, face, imitate"));
+  EXPECT_THAT(e, HasSubstr("the motions are press, press_air, slide, wave, point, pause, face, imitate"));
 }
 
 TEST(Scenario, UnknownMotionFarFromAnyIsListed) {

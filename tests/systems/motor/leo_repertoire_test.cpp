@@ -129,11 +129,17 @@ PlayRequest push_at(double x, double y, const std::string& target = "") {
   return r;
 }
 
+PlayRequest open_at(double x, double y, const std::string& target = "") {
+  PlayRequest r = push_at(x, y, target);
+  r.name = "open";
+  return r;
+}
+
 double horizontal_distance(const Eigen::Vector3d& p, double x, double y) { return std::hypot(p.x() - x, p.y() - y); }
 
 TEST(LeoRepertoire, HasEveryMovementAndBabblingZone) {
   const PoseGraph& g = *leo().graph;
-  std::vector<std::string> expected{"push", "point", "wave", "reach", "nod", "shrug"};
+  std::vector<std::string> expected{"push", "open", "point", "wave", "reach", "nod", "shrug"};
   const std::vector<std::string> zones{"right_arm",     "left_arm", "torso", "head", "right_eye_brow",
                                        "left_eye_brow", "eyes",     "mouth", "ears"};
   for (const auto& zone : zones) expected.push_back("wiggle_" + zone);
@@ -157,6 +163,24 @@ TEST(LeoRepertoire, HasEveryMovementAndBabblingZone) {
   EXPECT_FALSE(push.contacts.empty());
 }
 
+TEST(LeoRepertoire, OpenSlidesADoorPanelWithTheFingertipAgainstItsBackFace) {
+  // The sliding door of configs/worlds/buttons.yaml: a 5 x 4 x 5 cm panel, top-face centre
+  // at (0.25, -0.26). (A panel 6 cm high would meet the curled middle finger.) Only the index finger may touch it; the
+  // rest of Leo stays clear of the panel where it starts and where the finger leaves it (9.6 cm further toward +y).
+  for (const double slid : {0.0, 0.096}) {
+    SCOPED_TRACE(slid);
+    guard::CollisionGuard guard = table_guard();
+    guard.add_object({"door", robot::Box{Eigen::Vector3d(0.05, 0.04, 0.05)}, at(0.25, -0.26 + slid, 0.025), 0.005});
+    const Played p = play_through(guard, open_at(0.25, -0.26, "door"));
+    EXPECT_EQ(p.refused, 0) << p.first_refusal;
+    EXPECT_EQ(p.status.state, PlayState::Succeeded) << p.status.reason;
+    EXPECT_TRUE(p.asked_for_contact);
+    // The fingertip comes down beside the back face (y = -0.28) and low on the panel.
+    EXPECT_NEAR(p.lowest_tip.z(), 0.021, 0.004);
+    EXPECT_NEAR(p.lowest_tip.x(), 0.25, 0.004);
+  }
+}
+
 TEST(LeoRepertoire, RestIsSafeOnTheTable) {
   guard::CollisionGuard guard = table_guard();
   const guard::Verdict v = guard.check_pose(leo().graph->poses()[leo().graph->rest()].configuration);
@@ -172,6 +196,7 @@ TEST(LeoRepertoire, EveryMovementPlaysFromRestThroughTheGuard) {
     PlayRequest r;
     r.name = m.name;
     if (m.name == "push") r = push_at(0.34, -0.17, "blue");
+    if (m.name == "open") r = open_at(0.25, -0.26);
     const Played p = play_through(guard, r);
     EXPECT_EQ(p.refused, 0) << p.first_refusal;
     EXPECT_EQ(p.status.state, PlayState::Succeeded) << p.status.reason;

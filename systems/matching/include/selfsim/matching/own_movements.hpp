@@ -23,15 +23,18 @@
 namespace selfsim::matching {
 
 struct OwnMovementOptions {
-  double rate_hz = 100.0;                        // samples per second of the played trajectories
-  double speed = 0.8;                            // the Motor System's fraction of the velocity limits
-  std::size_t blend_samples = 5;                 // grid points per blend parameter (>= 2)
-  std::size_t max_run = 10;                      // longest run of consecutive parts made a model (>= 1)
-  double cut_pause_s = 0.05;                     // the robot's own trajectories are cut at stops this long
-  std::vector<std::string> movements;            // the movements to know ([]: all but `exclude`)
-  std::vector<std::string> exclude{"wiggle_*"};  // names left out; a trailing * matches a prefix
-  segmentation::PauseOptions segmenter;          // as the person's stream is cut
-  mapping::EffectorLinks links;                  // the robot's links for the hands and head
+  double rate_hz = 100.0;              // samples per second of the played trajectories
+  double speed = 0.8;                  // the Motor System's fraction of the velocity limits
+  std::size_t blend_samples = 5;       // grid points per blend parameter (>= 2)
+  std::size_t max_run = 10;            // longest run of consecutive parts made a model (>= 1)
+  double cut_pause_s = 0.05;           // the robot's own trajectories are cut at stops this long
+  std::vector<std::string> movements;  // the movements to know ([]: all but `exclude`)
+  // Names left out; a trailing * matches a prefix. `open` (slide a door) begins as `push`
+  // does, reach and come down, and the matchers decide on prefixes, so a push would be
+  // taken for an open: it is left out until a matcher tells a whole part from its prefix.
+  std::vector<std::string> exclude{"wiggle_*", "open"};
+  segmentation::PauseOptions segmenter;  // as the person's stream is cut
+  mapping::EffectorLinks links;          // the robot's links for the hands and head
 };
 
 // One chunk of one of the robot's movements at one blend of its parameters.
