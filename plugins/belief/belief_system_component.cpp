@@ -62,6 +62,7 @@ bs::BeliefSystemOptions make_options(const selfsim::Params& p) {
   bs::BeliefSystemOptions o;
   o.cull_after_s = p.get_double("cull_after_s");
   o.history = static_cast<std::size_t>(p.get_int("history"));
+  o.state_history_s = p.get_double("state_history_s");
   o.move_threshold = p.get_double("move_threshold");
   o.min_match = p.get_double("min_match");
   o.occlusion_radius = p.get_double("occlusion_radius");
@@ -122,6 +123,9 @@ class BeliefSystemComponent final : public selfsim::Component {
         ParamSpec::StringList("compatible_classes", {}, "Type metric: pairs of distinct classes that may merge, A:B"),
         ParamSpec::Double("cull_after_s", 1.0, "A belief not updated this long is culled").range(1e-6, 1e6),
         ParamSpec::Int("history", 64, "Collections kept per belief (ring buffer)").range(1, 1e6),
+        ParamSpec::Double("state_history_s", 30.0,
+                          "Seconds of each belief's merged state kept, to answer what it was at a past time")
+            .range(3.0, 1e6),
         ParamSpec::Double("move_threshold", 0.05, "Metres a belief moves before belief_changed reports it")
             .at_least(0.0),
         ParamSpec::Double("min_match", 0.5, "Collections whose best percept match is lower are ignored").range(0, 1),

@@ -1,11 +1,21 @@
 #include "selfsim/belief_system/belief.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "selfsim/util/error.hpp"
 
 namespace selfsim::belief_system {
 
-Belief::Belief(std::string id, const PerceptCollection& first, std::size_t history_capacity)
-    : id_(std::move(id)), created_t_(first.t), updated_t_(first.t), history_(history_capacity) {
+Belief::Belief(std::string id, const PerceptCollection& first, std::size_t history_capacity, double state_history_s)
+    : id_(std::move(id)),
+      created_t_(first.t),
+      updated_t_(first.t),
+      history_(history_capacity),
+      state_history_s_(state_history_s) {
+  if (!(state_history_s >= 0.0) || !std::isfinite(state_history_s)) {
+    throw Error("a belief's state history must be a finite number of seconds, at least 0");
+  }
   update(first);
 }
 
@@ -23,7 +33,18 @@ bool Belief::update(const PerceptCollection& c) {
   ++updates_;
   auto it = std::lower_bound(sensors_.begin(), sensors_.end(), c.sensor);
   if (it == sensors_.end() || *it != c.sensor) sensors_.insert(it, c.sensor);
+  if (!states_.empty() && states_.back().t == c.t) states_.pop_back();  // the last word at one time
+  states_.push_back({c.t, position_, lit_});
+  // Keep the state in effect state_history_s ago, and everything after it.
+  while (states_.size() > 1 && states_[1].t <= c.t - state_history_s_) states_.pop_front();
   return true;
+}
+
+const Belief::State* Belief::state_at(double t) const {
+  for (auto it = states_.rbegin(); it != states_.rend(); ++it) {
+    if (it->t <= t) return &*it;
+  }
+  return nullptr;
 }
 
 namespace {
@@ -51,17 +72,13 @@ std::vector<const PerceptCollection*> Belief::between(double t0, double t1) cons
 }
 
 std::optional<bool> Belief::lit_at(double t) const {
-  for (long i = newest_at(history_, t); i >= 0; --i) {
-    if (const auto& c = history_[static_cast<std::size_t>(i)]; c.lit) return c.lit;
-  }
-  return std::nullopt;
+  const State* s = state_at(t);
+  return s ? s->lit : std::nullopt;
 }
 
 std::optional<Eigen::Vector3d> Belief::position_at(double t) const {
-  for (long i = newest_at(history_, t); i >= 0; --i) {
-    if (const auto& c = history_[static_cast<std::size_t>(i)]; c.position) return c.position;
-  }
-  return std::nullopt;
+  const State* s = state_at(t);
+  return s ? s->position : std::nullopt;
 }
 
 }  // namespace selfsim::belief_system

@@ -48,6 +48,9 @@ BeliefSystem::BeliefSystem(BeliefSystemOptions options, std::vector<std::unique_
     : options_(options), metrics_(std::move(metrics)) {
   if (!(options_.cull_after_s > 0.0)) throw Error("the belief system's cull_after_s must be positive");
   if (options_.history == 0) throw Error("the belief system's history must keep at least one collection");
+  if (!(options_.state_history_s >= 0.0) || !std::isfinite(options_.state_history_s)) {
+    throw Error("the belief system's state_history_s must be a finite number of seconds, at least 0");
+  }
   if (!(options_.occlusion_radius >= 0.0) || !std::isfinite(options_.occlusion_radius)) {
     throw Error("the belief system's occlusion_radius must be a finite number of metres, at least 0");
   }
@@ -180,7 +183,7 @@ void BeliefSystem::update(std::span<const PerceptCollection> collections, double
       continue;
     }
     std::string id = new_id(c);
-    auto belief = std::make_unique<Belief>(id, c, options_.history);
+    auto belief = std::make_unique<Belief>(id, c, options_.history, options_.state_history_s);
     Belief* raw = belief.get();
     beliefs_.emplace(id, Entry{std::move(belief), c.position});
     ++created_;

@@ -48,7 +48,9 @@ TEST(Belief, AnswersTheValueAtATimeAndOverAnInterval) {
   EXPECT_EQ(b.history().size(), 8u);  // bounded
   EXPECT_EQ(b.lit(), std::optional<bool>(true));
   EXPECT_EQ(b.lit_at(0.75), std::optional<bool>(true));
-  EXPECT_EQ(b.lit_at(0.45), std::nullopt);  // the unlit reading at 0 has left the ring
+  // The unlit reading at 0 has left the ring, but the belief's state then is kept.
+  EXPECT_EQ(b.lit_at(0.45), std::optional<bool>(false));
+  EXPECT_EQ(b.lit_at(-0.1), std::nullopt);  // before the belief existed
   ASSERT_TRUE(b.at(0.55));
   EXPECT_DOUBLE_EQ(b.at(0.55)->t, 0.5);
   EXPECT_EQ(b.at(0.25), nullptr);  // before the oldest kept
@@ -61,6 +63,30 @@ TEST(Belief, AnswersTheValueAtATimeAndOverAnInterval) {
   EXPECT_EQ(b.updates(), 11u);
   EXPECT_DOUBLE_EQ(b.created_t(), 0.0);
   EXPECT_DOUBLE_EQ(b.updated_t(), 1.0);
+}
+
+TEST(Belief, KeepsItsMergedStateForItsStateHistoryHoweverManyPartialReadingsCome) {
+  // A lit button, then 200 readings (20 s at 10 Hz) that carry only a position, as a
+  // camera that cannot judge the cap under a hand's shadow gives: what the belief said
+  // 2 s ago and now is what it knew, not "unknown" because the readings were partial.
+  PerceptCollection first = seen(0.0, "button", {0.3, 0.1, 0});
+  first.lit = true;
+  Belief b("button_1", first, 4, 3.0);
+  for (int i = 1; i <= 200; ++i) ASSERT_TRUE(b.update(seen(0.1 * i, "button", {0.3, 0.1, 0})));
+  EXPECT_EQ(b.lit(), std::optional<bool>(true));
+  EXPECT_EQ(b.lit_at(20.0), b.lit());
+  EXPECT_EQ(b.lit_at(18.0), std::optional<bool>(true));
+  EXPECT_EQ(b.lit_at(16.0), std::nullopt);  // older than its 3 s: not kept
+  // The state history is counted in time: a burst of readings does not shorten it.
+  Belief burst("button_2", first, 4, 3.0);
+  for (int i = 1; i <= 1000; ++i) {
+    PerceptCollection c = seen(0.001 * i, "button", {0.3, 0.1, 0});
+    c.lit = i < 500;
+    ASSERT_TRUE(burst.update(c));
+  }
+  EXPECT_EQ(burst.lit_at(0.25), std::optional<bool>(true));
+  EXPECT_EQ(burst.lit_at(0.75), std::optional<bool>(false));
+  EXPECT_THROW(Belief("button_3", first, 4, -1.0), Error);
 }
 
 TEST(MergeMetric, DistanceTypeAndIdHint) {

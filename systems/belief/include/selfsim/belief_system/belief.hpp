@@ -1,9 +1,13 @@
 // Belief: one object in the world as the robot believes it (thesis 1.4.2): its current
-// state and a bounded time history of the percept collections merged into it, so one can
-// ask "what was this button's state 0.8 s ago, when the hand arrived?".
+// state, a bounded history of the percept collections merged into it (counted in
+// collections), and the merged state after each of them over the last state_history_s
+// seconds (counted in time), so one can ask "what was this button's state 0.8 s ago,
+// when the hand arrived?" and get what the belief itself said then, however many partial
+// readings came since.
 #pragma once
 
 #include <Eigen/Core>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,8 +21,9 @@ using perception_system::PerceptCollection;
 
 class Belief {
  public:
-  // A new belief made from its first collection.
-  Belief(std::string id, const PerceptCollection& first, std::size_t history_capacity);
+  // A new belief made from its first collection. Throws selfsim::Error for a negative or
+  // non-finite state_history_s.
+  Belief(std::string id, const PerceptCollection& first, std::size_t history_capacity, double state_history_s = 30.0);
 
   // Merges a collection: appends it to the history and updates the current state (a
   // field the collection leaves empty keeps its value). Collections older than the
@@ -45,7 +50,9 @@ class Belief {
   [[nodiscard]] const PerceptCollection* at(double t) const;
   // Every kept collection with t0 <= collection.t <= t1, oldest first.
   [[nodiscard]] std::vector<const PerceptCollection*> between(double t0, double t1) const;
-  // The lit state at time t (the newest collection at or before t that carried one).
+  // The belief's merged state at time t: as it was after the newest collection at or
+  // before t. Unknown (nullopt) before the belief existed and before the oldest state kept
+  // (state_history_s before the newest); lit_at(now) is lit().
   [[nodiscard]] std::optional<bool> lit_at(double t) const;
   [[nodiscard]] std::optional<Eigen::Vector3d> position_at(double t) const;
 
@@ -63,6 +70,15 @@ class Belief {
   std::uint64_t updates_ = 0;
   std::vector<std::string> sensors_;
   RingBuffer<PerceptCollection> history_;
+  // The merged state after each collection, oldest first, spanning state_history_s_.
+  struct State {
+    double t = 0.0;
+    std::optional<Eigen::Vector3d> position;
+    std::optional<bool> lit;
+  };
+  [[nodiscard]] const State* state_at(double t) const;
+  double state_history_s_;
+  std::deque<State> states_;
 };
 
 }  // namespace selfsim::belief_system

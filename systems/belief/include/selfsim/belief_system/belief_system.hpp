@@ -23,10 +23,11 @@
 namespace selfsim::belief_system {
 
 struct BeliefSystemOptions {
-  double cull_after_s = 1.0;     // a belief not updated for this long is culled
-  std::size_t history = 64;      // collections kept per belief
-  double move_threshold = 0.05;  // metres a belief must move to report a change
-  double min_match = 0.5;        // collections whose best percept match is lower are ignored
+  double cull_after_s = 1.0;      // a belief not updated for this long is culled
+  std::size_t history = 64;       // collections kept per belief
+  double state_history_s = 30.0;  // seconds of each belief's merged state kept (lit_at, position_at)
+  double move_threshold = 0.05;   // metres a belief must move to report a change
+  double min_match = 0.5;         // collections whose best percept match is lower are ignored
   // Metres (in x, y) from a hand within which a belief is covered and not culled; 0: none.
   double occlusion_radius = 0.12;
 };
