@@ -47,6 +47,19 @@ void Scheduler::hand_over(ScheduledComponent component) {
     }
   }
   std::lock_guard lock(hand_over_mutex_);
+  if (closed_) {
+    // The run stopped while this one was starting: it never joins, so it stops here.
+    if (component.started) {
+      try {
+        component.component->stop();
+      } catch (const std::exception& e) {
+        log().error("component '{}' failed while stopping: {}", component.name, e.what());
+      } catch (...) {
+        log().error("component '{}' failed while stopping", component.name);
+      }
+    }
+    return;
+  }
   handed_over_.push_back(std::move(component));
   has_handed_over_.store(true, std::memory_order_release);
 }
@@ -228,7 +241,13 @@ std::uint64_t Scheduler::run() {
 void Scheduler::stop_all() {
   if (stopped_ || !started_) return;
   // A component handed over after the last tick still joins, so that it is stopped with the rest:
-  // an accepted hot add is never dropped without a trace because a stop came first.
+  // an accepted hot add is never dropped without a trace because a stop came first. One handed
+  // over from now on stops itself (hand_over).
+  {
+    std::lock_guard lock(hand_over_mutex_);
+    closed_ = true;
+    running_.store(false, std::memory_order_release);
+  }
   admit_handed_over();
   stopped_ = true;
   std::vector<ScheduledComponent*> order;

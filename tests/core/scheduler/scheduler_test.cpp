@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <mutex>
 #include <thread>
 
@@ -245,6 +246,51 @@ TEST(Scheduler, AHandedOverComponentWhoseStartThrowsIsIsolatedWhenItJoins) {
   const auto types = types_of(log);
   EXPECT_THAT(types, ::testing::Contains("component_failed"));
   EXPECT_THAT(types, ::testing::Contains("motor_hold"));  // it was on the motor path
+}
+
+TEST(Scheduler, AComponentStillStartingWhenTheRunStopsIsStoppedAndNeverTicks) {
+  // Its start() is under way on the hot-add thread when the run stops.
+  class Gated final : public Component {
+   public:
+    Gated(std::vector<std::string>& journal, std::mutex& m, std::atomic<bool>& entered, std::atomic<bool>& gate)
+        : journal_(journal), m_(m), entered_(entered), gate_(gate) {}
+    void start() override {
+      entered_ = true;
+      while (!gate_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::lock_guard lock(m_);
+      journal_.push_back("start gated");
+    }
+    void tick(TickContext&) override {
+      std::lock_guard lock(m_);
+      journal_.push_back("tick gated");
+    }
+    void stop() override {
+      std::lock_guard lock(m_);
+      journal_.push_back("stop gated");
+    }
+
+   private:
+    std::vector<std::string>& journal_;
+    std::mutex& m_;
+    std::atomic<bool>& entered_;
+    std::atomic<bool>& gate_;
+  };
+  Bus bus;
+  EventLog log;
+  std::vector<std::string> journal, unused;
+  std::mutex m;
+  std::atomic<bool> entered{false}, gate{false};
+  Scheduler scheduler(sim(10, 0), bus, log);
+  scheduler.add(slot("a", Stage::Sense, std::make_shared<Probe>("a", unused)));
+  scheduler.tick_once();
+  std::thread hot(
+      [&] { scheduler.hand_over(slot("gated", Stage::Act, std::make_shared<Gated>(journal, m, entered, gate))); });
+  while (!entered) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  scheduler.stop_all();
+  gate = true;
+  hot.join();
+  std::lock_guard lock(m);
+  EXPECT_THAT(journal, ::testing::ElementsAre("start gated", "stop gated"));
 }
 
 TEST(Scheduler, SimClockWaitsAtAHeldTickUntilItIsReleased) {

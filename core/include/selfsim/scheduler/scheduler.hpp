@@ -107,6 +107,7 @@ class Scheduler {
   std::uint64_t next_start_seq_ = 1;
   std::mutex hand_over_mutex_;
   std::vector<ScheduledComponent> handed_over_;
+  bool closed_ = false;  // stop_all began: hand-overs stop themselves (under hand_over_mutex_)
   std::atomic<bool> has_handed_over_{false};
   std::atomic<bool> running_{false};  // started_, readable from hand_over's thread
   std::mutex hold_mutex_;
