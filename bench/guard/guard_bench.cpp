@@ -14,7 +14,6 @@
 #include <iostream>
 #include <memory>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -369,20 +368,6 @@ void write_summary_json(const Robot& r, const std::string& machine) {
   if (!file) std::fprintf(stderr, "bench_guard: could not write %s\n", r.summary_json.c_str());
 }
 
-// The model from its collision geometry only: <visual> elements are dropped before
-// parsing, so a missing visual mesh (Baxter's pedestal) does not stop the benchmark.
-robot::RobotModel load_collision_model(const std::string& urdf, const robot::PackagePaths& packages) {
-  std::ifstream in(urdf);
-  if (!in) throw std::runtime_error("cannot read " + urdf);
-  std::stringstream text;
-  text << in.rdbuf();
-  static const std::regex visual(R"(<visual[\s>][\s\S]*?</visual>)");
-  robot::LoadOptions load;
-  load.package_paths = packages;
-  return robot::RobotModel::parse(std::regex_replace(text.str(), visual, ""), urdf,
-                                  std::filesystem::path(urdf).parent_path(), load);
-}
-
 struct RobotArgs {
   std::string urdf;
   robot::PackagePaths packages;
@@ -393,7 +378,8 @@ struct RobotArgs {
 std::unique_ptr<Robot> make_robot(const RobotArgs& args) {
   const std::string& urdf = args.urdf;
   auto r = std::make_unique<Robot>();
-  r->model = std::make_unique<robot::RobotModel>(load_collision_model(urdf, args.packages));
+  r->model =
+      std::make_unique<robot::RobotModel>(robot::RobotModel::load(urdf, robot::LoadOptions{args.packages, nullptr}));
   r->name = r->model->name();
   r->summary_json = args.summary_json;
   guard::AllowedCollisions allowed = guard::adjacent_pairs(*r->model);

@@ -33,6 +33,13 @@ class Probe final : public Component {
   int throw_at_tick_;
 };
 
+// A driver whose device is not there: start() throws; it must never tick.
+class BadStart final : public Component {
+ public:
+  void start() override { throw std::runtime_error("no such device /dev/ttyUSB9"); }
+  void tick(TickContext&) override { ADD_FAILURE() << "ticked after failing to start"; }
+};
+
 ScheduledComponent slot(const std::string& name, Stage stage, std::shared_ptr<Component> c) {
   ScheduledComponent s;
   s.name = name;
@@ -122,11 +129,6 @@ TEST(Scheduler, MotorPathFailureMakesTheRobotHoldItsLastSafePose) {
 }
 
 TEST(Scheduler, ComponentThatFailsToStartIsIsolated) {
-  class BadStart final : public Component {
-   public:
-    void start() override { throw std::runtime_error("no such device /dev/ttyUSB9"); }
-    void tick(TickContext&) override { FAIL() << "ticked after failing to start"; }
-  };
   Bus bus;
   EventLog log;
   log.keep_in_memory();
@@ -228,11 +230,6 @@ TEST(Scheduler, AHandedOverComponentStartsOnTheCallersThreadAndNoTickWaitsForIt)
 }
 
 TEST(Scheduler, AHandedOverComponentWhoseStartThrowsIsIsolatedWhenItJoins) {
-  class BadStart final : public Component {
-   public:
-    void start() override { throw std::runtime_error("no such serial port"); }
-    void tick(TickContext&) override { ADD_FAILURE() << "a component that failed to start ticked"; }
-  };
   Bus bus;
   EventLog log;
   log.keep_in_memory();

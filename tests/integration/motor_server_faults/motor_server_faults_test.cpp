@@ -35,6 +35,7 @@
 #include <string_view>
 #include <thread>
 
+#include "../../support/datagram.hpp"
 #include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/motor_system/udp_protocol.hpp"
 #include "server_process.hpp"
@@ -115,13 +116,7 @@ class Socket {
   }
   // A datagram within `timeout_s`, or nothing.
   std::optional<std::vector<std::uint8_t>> receive(double timeout_s) const {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(timeout_s * 1000)) != 1) return std::nullopt;
-    std::vector<std::uint8_t> buffer(65536);
-    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
-    if (n < 0) return std::nullopt;
-    buffer.resize(static_cast<std::size_t>(n));
-    return buffer;
+    return selfsim::test_support::receive_datagram(fd_, timeout_s);
   }
   // Says hello to `port` and takes the welcome: the session, or nothing within `timeout_s`.
   std::optional<udp::Session> handshake(std::uint16_t port, std::uint32_t joints, udp::Packet* welcome = nullptr,

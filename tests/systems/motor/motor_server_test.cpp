@@ -20,6 +20,7 @@
 #include <optional>
 #include <thread>
 
+#include "../../support/datagram.hpp"
 #include "selfsim/motor_system/motor_server.hpp"
 #include "selfsim/motor_system/udp_auth.hpp"
 #include "selfsim/motor_system/udp_protocol.hpp"
@@ -116,13 +117,7 @@ class Client {
 
   // The next datagram, whatever it is, or nothing within `timeout_s`.
   std::optional<std::vector<std::uint8_t>> receive(double timeout_s) const {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(timeout_s * 1000)) != 1) return std::nullopt;
-    std::vector<std::uint8_t> buffer(65536);
-    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
-    if (n < 0) return std::nullopt;
-    buffer.resize(static_cast<std::size_t>(n));
-    return buffer;
+    return selfsim::test_support::receive_datagram(fd_, timeout_s);
   }
 
  private:

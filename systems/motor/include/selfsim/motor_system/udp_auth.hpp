@@ -29,7 +29,7 @@ inline constexpr std::size_t kKeySize = 32;
 // A 32-byte crypto_auth key, wiped from memory when it goes.
 class Key {
  public:
-  Key() = default;  // all zero: a placeholder, not a key to use
+  Key() = default;  // all zero until one is assigned (generate, load, parse); never seals anything
   explicit Key(std::span<const std::uint8_t, kKeySize> bytes);
   Key(const Key& other) = default;
   Key& operator=(const Key& other) = default;
